@@ -1,0 +1,1 @@
+//! Observers (filled in below).

@@ -1,0 +1,113 @@
+//! The *system* role: what evolves.
+//!
+//! A continuous-time system `x' = f(t, x)` implements [`DynamicalSystem`] with a
+//! fixed-size state `[f64; N]`; a map `x_{n+1} = g(x_n)` implements [`DiscreteMap`].
+//! Integrators, observers and analyses are generic over these traits and are
+//! monomorphised, so a hot loop over a concrete model has no dynamic dispatch.
+//!
+//! Explicit time dependence (forcing) is split off through [`DynamicalSystem::Inputs`]:
+//! a fixed-step integrator evaluates the inputs once per distinct stage time and, when the
+//! system declares a period ([`DynamicalSystem::input_period`]) that the step divides,
+//! tabulates them once per period. This is what lets a rotor model driven by
+//! `cos τ`, `sin τ`, `cos z_p τ` run without a transcendental call per stage.
+
+use std::fmt;
+
+/// Why a state is not admissible (reported by [`DynamicalSystem::check_state`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StateFault {
+    /// A component is NaN or infinite.
+    NonFinite {
+        /// Index of the offending component.
+        index: usize,
+    },
+    /// The fluid film closed: eccentricity ratio reached the limit.
+    FilmRupture {
+        /// Eccentricity ratio reached (in units of the radial clearance).
+        eccentricity_ratio: f64,
+    },
+    /// A component exceeded the divergence bound.
+    BeyondBound {
+        /// Index of the offending component.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The bound.
+        bound: f64,
+    },
+}
+
+impl fmt::Display for StateFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StateFault::NonFinite { index } => write!(f, "state component {index} is not finite"),
+            StateFault::FilmRupture { eccentricity_ratio } => write!(
+                f,
+                "film thickness reached zero (eccentricity ratio {eccentricity_ratio:.6} >= limit)"
+            ),
+            StateFault::BeyondBound {
+                index,
+                value,
+                bound,
+            } => write!(
+                f,
+                "state component {index} = {value:.6e} is beyond the bound {bound:.3e}"
+            ),
+        }
+    }
+}
+
+/// A system of first-order ODEs `x' = f(t, x)` with `N` states.
+pub trait DynamicalSystem<const N: usize> {
+    /// Explicit-time inputs precomputed for one time instant (forcing phases, for example).
+    /// Autonomous systems use `()`.
+    type Inputs: Copy;
+
+    /// The inputs at time `t`.
+    fn inputs(&self, t: f64) -> Self::Inputs;
+
+    /// The right-hand side at time `t`, given the inputs for that time.
+    fn rhs_with(&self, t: f64, inputs: &Self::Inputs, x: &[f64; N], dx: &mut [f64; N]);
+
+    /// The right-hand side at time `t` (computes the inputs, then calls [`Self::rhs_with`]).
+    #[inline]
+    fn rhs(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
+        let u = self.inputs(t);
+        self.rhs_with(t, &u, x, dx);
+    }
+
+    /// The period of the explicit time dependence, if it is periodic. Fixed-step
+    /// integrators whose step divides it tabulate [`Self::inputs`] over one period.
+    fn input_period(&self) -> Option<f64> {
+        None
+    }
+
+    /// An estimate of the fastest decay rate (per unit time) of the linearised dynamics at
+    /// `x`, used to choose sub-steps of explicit integrators. `None` when unknown.
+    fn stiffness_rate(&self, _x: &[f64; N]) -> Option<f64> {
+        None
+    }
+
+    /// Checks that `x` is admissible for the model (for example a positive film thickness).
+    /// The divergence guard calls it after every output step.
+    fn check_state(&self, _x: &[f64; N]) -> Result<(), StateFault> {
+        Ok(())
+    }
+
+    /// The Jacobian `∂f/∂x` at `(t, x)` written into `jac` (row `i` = `∂f_i/∂x`), when the
+    /// system provides one analytically. Returns `false` when it does not.
+    fn jacobian(&self, _t: f64, _x: &[f64; N], _jac: &mut [[f64; N]; N]) -> bool {
+        false
+    }
+}
+
+/// A discrete-time map `x_{n+1} = g(x_n)` with `N` states.
+pub trait DiscreteMap<const N: usize> {
+    /// One iteration: writes `g(x)` into `out`.
+    fn iterate(&self, x: &[f64; N], out: &mut [f64; N]);
+
+    /// The Jacobian `∂g/∂x` at `x`, when provided analytically. Returns `false` otherwise.
+    fn jacobian(&self, _x: &[f64; N], _jac: &mut [[f64; N]; N]) -> bool {
+        false
+    }
+}
