@@ -8,6 +8,7 @@
 //!   passed to the integration loop rather than built into a model.
 
 pub mod observers;
+pub mod rk4;
 
 use crate::system::StateFault;
 use std::ops::ControlFlow;

@@ -1,0 +1,3 @@
+//! Physical models: bearing force laws and the assembled rotor systems.
+pub mod bearing;
+pub mod water_gear_rotor;

@@ -1,0 +1,772 @@
+//! The seed-000 water-lubricated bearing–gear–rotor system (preset `water-gear-rotor`).
+//!
+//! Nine degrees of freedom (spec `seed000-water-bearing-gear-rotor.md` §2–§6): the bearing
+//! housing centre `(x_b, y_b)` on a linear + cubic suspension, the journal `(x_j, y_j)` carrying
+//! the water-film force, the rotor disc with the pinion `(x_r, y_r)` carrying the unbalance and
+//! the mesh force, the large gear `(x_g, y_g)` on its own support, and the relative torsional
+//! mesh coordinate `q = r_p θ_p − r_g θ_g`. The state is
+//! `[x_b, y_b, x_j, y_j, x_r, y_r, x_g, y_g, q, x_b′, …, q′]` in units of the radial clearance
+//! `C`, with `τ = ωt` and `( )′ = d/dτ`.
+//!
+//! Frame: `x` horizontal, `y` vertical up, gravity in `−y`; the journal spins in the `+Θ` sense
+//! (from `+x` towards `+y`). The film force acts on the journal and its reaction on the housing.
+//! The dimensionless equations are written out in `docs/theory.md` exactly as implemented here;
+//! every group is recomputed from the dimensional parameters at each speed ratio `s`.
+
+use super::bearing::turbulence::{Turbulence, TurbulenceModel};
+use super::bearing::FilmLaw;
+use crate::error::{require_non_negative, require_positive, InputError};
+use crate::system::{DynamicalSystem, StateFault};
+use std::f64::consts::{PI, TAU};
+
+/// Number of first-order states (9 DOF).
+pub const STATES: usize = 18;
+
+/// Index of each coordinate in the state vector; add [`VELOCITY_OFFSET`] for its τ-derivative.
+pub mod index {
+    /// Bearing housing (bearing geometric centre), horizontal.
+    pub const X_B: usize = 0;
+    /// Bearing housing, vertical.
+    pub const Y_B: usize = 1;
+    /// Journal, horizontal.
+    pub const X_J: usize = 2;
+    /// Journal, vertical.
+    pub const Y_J: usize = 3;
+    /// Rotor disc with pinion (rotor geometric centre), horizontal.
+    pub const X_R: usize = 4;
+    /// Rotor disc, vertical.
+    pub const Y_R: usize = 5;
+    /// Large gear centre, horizontal.
+    pub const X_G: usize = 6;
+    /// Large gear centre, vertical.
+    pub const Y_G: usize = 7;
+    /// Relative torsional mesh coordinate q = r_p θ_p − r_g θ_g.
+    pub const Q: usize = 8;
+}
+
+/// Offset from a coordinate's index to its velocity's index.
+pub const VELOCITY_OFFSET: usize = 9;
+
+/// Names of the 18 states, as used in data files.
+pub const STATE_NAMES: [&str; STATES] = [
+    "x_b", "y_b", "x_j", "y_j", "x_r", "y_r", "x_g", "y_g", "q", "dx_b", "dy_b", "dx_j", "dy_j",
+    "dx_r", "dy_r", "dx_g", "dy_g", "dq",
+];
+
+/// Dimensional (SI) parameters of the system. Defaults: spec §11.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameters {
+    /// Rotor disc + pinion mass m_r [kg].
+    pub rotor_mass_kg: f64,
+    /// Journal mass m_j (rotor mass lumped at the bearing station) [kg].
+    pub journal_mass_kg: f64,
+    /// Bearing housing mass m_b [kg].
+    pub housing_mass_kg: f64,
+    /// Total lateral shaft stiffness k between disc and journals [N/m] (each journal sees k/2).
+    pub shaft_stiffness_n_per_m: f64,
+    /// Linear suspension stiffness k_s1 [N/m].
+    pub suspension_stiffness_n_per_m: f64,
+    /// Cubic suspension stiffness k_s2 [N/m³].
+    pub suspension_cubic_stiffness_n_per_m3: f64,
+    /// Rotor (disc) damping c_r [N·s/m].
+    pub rotor_damping_ns_per_m: f64,
+    /// Journal damping c_j [N·s/m].
+    pub journal_damping_ns_per_m: f64,
+    /// Suspension (housing) damping c_b [N·s/m].
+    pub housing_damping_ns_per_m: f64,
+    /// Quadratic suspension damping c_q for variant V4, force c_q·Ẋ|Ẋ| [N·s²/m²] (0 = off).
+    pub housing_quadratic_damping_ns2_per_m2: f64,
+    /// Large-gear mass m_g [kg].
+    pub gear_mass_kg: f64,
+    /// Large-gear support stiffness k_g [N/m].
+    pub gear_support_stiffness_n_per_m: f64,
+    /// Large-gear support damping c_g [N·s/m].
+    pub gear_support_damping_ns_per_m: f64,
+    /// Pinion base radius r_p [m].
+    pub pinion_radius_m: f64,
+    /// Gear base radius r_g [m].
+    pub gear_radius_m: f64,
+    /// Pinion polar moment of inertia I_p [kg·m²].
+    pub pinion_inertia_kg_m2: f64,
+    /// Gear polar moment of inertia I_g [kg·m²].
+    pub gear_inertia_kg_m2: f64,
+    /// Mean mesh stiffness k_m0 [N/m].
+    pub mesh_stiffness_n_per_m: f64,
+    /// Relative mesh-stiffness variation ε_m (sinusoidal amplitude, or the rectangular wave's
+    /// half-difference) [-].
+    pub mesh_stiffness_variation: f64,
+    /// Number of pinion teeth z_p (mesh frequency z_p·ω) [-].
+    pub pinion_teeth: f64,
+    /// Mesh damping ratio ζ_m, c_m = 2 ζ_m √(k_m0 m_e) [-].
+    pub mesh_damping_ratio: f64,
+    /// Half backlash b (total 2b) [m].
+    pub half_backlash_m: f64,
+    /// Static transmission error amplitude e_a [m].
+    pub transmission_error_m: f64,
+    /// Static mesh preload F_0 (= T_p/r_p at steady load) [N].
+    pub preload_n: f64,
+    /// Mass unbalance eccentricity ρ_u of the rotor disc [m].
+    pub unbalance_m: f64,
+    /// Bearing radius R [m].
+    pub bearing_radius_m: f64,
+    /// Bearing length L [m].
+    pub bearing_length_m: f64,
+    /// Radial clearance C [m].
+    pub radial_clearance_m: f64,
+    /// Water dynamic viscosity μ [Pa·s].
+    pub viscosity_pa_s: f64,
+    /// Water density ρ_w [kg/m³].
+    pub density_kg_per_m3: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity_m_per_s2: f64,
+}
+
+impl Default for Parameters {
+    /// The recommended default set of spec §11 ([REC]).
+    fn default() -> Self {
+        Parameters {
+            rotor_mass_kg: 32.1,
+            journal_mass_kg: 4.0,
+            housing_mass_kg: 5.0,
+            shaft_stiffness_n_per_m: 2.5e7,
+            suspension_stiffness_n_per_m: 2.5e7,
+            suspension_cubic_stiffness_n_per_m3: 2.5e14,
+            rotor_damping_ns_per_m: 2100.0,
+            journal_damping_ns_per_m: 1050.0,
+            housing_damping_ns_per_m: 2000.0,
+            housing_quadratic_damping_ns2_per_m2: 0.0,
+            gear_mass_kg: 50.0,
+            gear_support_stiffness_n_per_m: 5.0e7,
+            gear_support_damping_ns_per_m: 5000.0,
+            pinion_radius_m: 0.05,
+            gear_radius_m: 0.10,
+            pinion_inertia_kg_m2: 0.04,
+            gear_inertia_kg_m2: 0.5,
+            mesh_stiffness_n_per_m: 1.0e8,
+            mesh_stiffness_variation: 0.2,
+            pinion_teeth: 20.0,
+            mesh_damping_ratio: 0.05,
+            half_backlash_m: 5.0e-5,
+            transmission_error_m: 1.0e-5,
+            preload_n: 500.0,
+            unbalance_m: 1.0e-5,
+            bearing_radius_m: 0.05,
+            bearing_length_m: 0.04,
+            radial_clearance_m: 1.0e-4,
+            viscosity_pa_s: 1.0e-3,
+            density_kg_per_m3: 998.0,
+            gravity_m_per_s2: 9.81,
+        }
+    }
+}
+
+impl Parameters {
+    /// Checks every field, naming the first one out of range (prefix e.g. `parameters.`).
+    pub fn validate(&self, prefix: &str) -> Result<(), InputError> {
+        let f = |n: &str| format!("{prefix}{n}");
+        let positive = [
+            ("rotor_mass_kg", self.rotor_mass_kg),
+            ("journal_mass_kg", self.journal_mass_kg),
+            ("housing_mass_kg", self.housing_mass_kg),
+            ("shaft_stiffness_n_per_m", self.shaft_stiffness_n_per_m),
+            (
+                "suspension_stiffness_n_per_m",
+                self.suspension_stiffness_n_per_m,
+            ),
+            ("gear_mass_kg", self.gear_mass_kg),
+            ("pinion_radius_m", self.pinion_radius_m),
+            ("gear_radius_m", self.gear_radius_m),
+            ("pinion_inertia_kg_m2", self.pinion_inertia_kg_m2),
+            ("gear_inertia_kg_m2", self.gear_inertia_kg_m2),
+            ("mesh_stiffness_n_per_m", self.mesh_stiffness_n_per_m),
+            ("pinion_teeth", self.pinion_teeth),
+            ("bearing_radius_m", self.bearing_radius_m),
+            ("bearing_length_m", self.bearing_length_m),
+            ("radial_clearance_m", self.radial_clearance_m),
+            ("viscosity_pa_s", self.viscosity_pa_s),
+            ("density_kg_per_m3", self.density_kg_per_m3),
+        ];
+        for (n, v) in positive {
+            require_positive(&f(n), v)?;
+        }
+        let non_negative = [
+            (
+                "suspension_cubic_stiffness_n_per_m3",
+                self.suspension_cubic_stiffness_n_per_m3,
+            ),
+            ("rotor_damping_ns_per_m", self.rotor_damping_ns_per_m),
+            ("journal_damping_ns_per_m", self.journal_damping_ns_per_m),
+            ("housing_damping_ns_per_m", self.housing_damping_ns_per_m),
+            (
+                "housing_quadratic_damping_ns2_per_m2",
+                self.housing_quadratic_damping_ns2_per_m2,
+            ),
+            (
+                "gear_support_stiffness_n_per_m",
+                self.gear_support_stiffness_n_per_m,
+            ),
+            (
+                "gear_support_damping_ns_per_m",
+                self.gear_support_damping_ns_per_m,
+            ),
+            ("mesh_damping_ratio", self.mesh_damping_ratio),
+            ("half_backlash_m", self.half_backlash_m),
+            ("transmission_error_m", self.transmission_error_m),
+            ("preload_n", self.preload_n),
+            ("unbalance_m", self.unbalance_m),
+            ("gravity_m_per_s2", self.gravity_m_per_s2),
+        ];
+        for (n, v) in non_negative {
+            require_non_negative(&f(n), v)?;
+        }
+        let em = self.mesh_stiffness_variation;
+        if !(em.is_finite() && (0.0..1.0).contains(&em)) {
+            return Err(InputError::range(
+                f("mesh_stiffness_variation"),
+                em,
+                "[0, 1)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Effective torsional mesh mass m_e = 1/(r_p²/I_p + r_g²/I_g) [kg].
+    pub fn equivalent_mesh_mass_kg(&self) -> f64 {
+        1.0 / (self.pinion_radius_m.powi(2) / self.pinion_inertia_kg_m2
+            + self.gear_radius_m.powi(2) / self.gear_inertia_kg_m2)
+    }
+
+    /// Mesh damping c_m = 2 ζ_m √(k_m0 m_e) [N·s/m].
+    pub fn mesh_damping_ns_per_m(&self) -> f64 {
+        2.0 * self.mesh_damping_ratio
+            * (self.mesh_stiffness_n_per_m * self.equivalent_mesh_mass_kg()).sqrt()
+    }
+}
+
+/// Which torsional model the mesh uses (spec §2 variants).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Torsion {
+    /// The relative torsional coordinate q is a degree of freedom (default).
+    Dynamic,
+    /// Variant V1: q frozen at the static wind-up q₀ = β + f̂₀/κ_m (purely lateral mesh).
+    Frozen,
+}
+
+/// Direction of the mesh line of action n (spec §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LineOfAction {
+    /// n = (1, 0): the seed's "coupling restricted to the horizontal plane" (default).
+    Horizontal,
+    /// n = (0, 1).
+    Vertical,
+    /// n = (cos α, sin α) for a pressure angle α in degrees (typically 20°).
+    PressureAngle(f64),
+}
+
+impl LineOfAction {
+    /// The unit vector (n_x, n_y).
+    pub fn unit_vector(&self) -> (f64, f64) {
+        match *self {
+            LineOfAction::Horizontal => (1.0, 0.0),
+            LineOfAction::Vertical => (0.0, 1.0),
+            LineOfAction::PressureAngle(deg) => {
+                let a = deg.to_radians();
+                (a.cos(), a.sin())
+            }
+        }
+    }
+}
+
+/// Time variation of the mesh stiffness (spec §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MeshStiffness {
+    /// k_m(τ) = k_m0 [1 + ε_m cos(z_p τ)] (default).
+    Sinusoidal,
+    /// Rectangular single/double-tooth wave with contact ratio ε_α ∈ (1, 2): k_m0(1 + ε_m)
+    /// while frac(z_p τ/2π) < ε_α − 1 (two pairs in contact), else k_m0(1 − ε_m) [REC].
+    Rectangular {
+        /// Contact ratio ε_α.
+        contact_ratio: f64,
+    },
+}
+
+/// How the speed ratio s is defined: ω = s·ω_n (spec §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NaturalFrequency {
+    /// ω_n = √(k/m_r) (default, [MEM]).
+    Shaft,
+    /// ω_n = √(k_s1/m_b) (variant).
+    Suspension,
+}
+
+/// Modelling options; every [REC] choice of the spec is one of these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Film force law (default: Capone short bearing).
+    pub film_law: FilmLaw,
+    /// Turbulence multiplier at the mean Reynolds number (Level 0).
+    pub turbulence: Turbulence,
+    /// Torsional model of the mesh.
+    pub torsion: Torsion,
+    /// Mesh line of action.
+    pub line_of_action: LineOfAction,
+    /// Mesh-stiffness form.
+    pub mesh_stiffness: MeshStiffness,
+    /// Backlash dead zone on (default) or a linear mesh f_b(δ) = δ.
+    pub backlash: bool,
+    /// Definition of ω_n in ω = s ω_n.
+    pub natural_frequency: NaturalFrequency,
+    /// Film eccentricity ratio at which the divergence guard stops the run (film closed).
+    pub eccentricity_limit: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            film_law: FilmLaw::ShortCapone,
+            turbulence: Turbulence {
+                model: TurbulenceModel::NgPan,
+                laminar_below_transition: None,
+            },
+            torsion: Torsion::Dynamic,
+            line_of_action: LineOfAction::Horizontal,
+            mesh_stiffness: MeshStiffness::Sinusoidal,
+            backlash: true,
+            natural_frequency: NaturalFrequency::Shaft,
+            eccentricity_limit: 0.9999,
+        }
+    }
+}
+
+impl Options {
+    /// Checks option values that have ranges.
+    pub fn validate(&self, prefix: &str) -> Result<(), InputError> {
+        if let MeshStiffness::Rectangular { contact_ratio } = self.mesh_stiffness {
+            if !(contact_ratio.is_finite() && contact_ratio > 1.0 && contact_ratio < 2.0) {
+                return Err(InputError::range(
+                    format!("{prefix}contact_ratio"),
+                    contact_ratio,
+                    "(1, 2)",
+                ));
+            }
+        }
+        if let LineOfAction::PressureAngle(a) = self.line_of_action {
+            if !(a.is_finite() && a.abs() <= 90.0) {
+                return Err(InputError::range(
+                    format!("{prefix}pressure_angle_deg"),
+                    a,
+                    "[-90, 90]",
+                ));
+            }
+        }
+        let e = self.eccentricity_limit;
+        if !(e.is_finite() && e > 0.0 && e < 1.0) {
+            return Err(InputError::range(
+                format!("{prefix}eccentricity_limit"),
+                e,
+                "(0, 1)",
+            ));
+        }
+        if let Some(re) = self.turbulence.laminar_below_transition {
+            require_positive(&format!("{prefix}transition_reynolds"), re)?;
+        }
+        Ok(())
+    }
+}
+
+/// The dimensionless groups of spec §4 at one speed ratio.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Groups {
+    /// Speed ratio s = ω/ω_n.
+    pub speed_ratio: f64,
+    /// ω_n [rad/s].
+    pub natural_frequency_rad_s: f64,
+    /// Spin speed ω = s ω_n [rad/s].
+    pub spin_rad_s: f64,
+    /// Mass ratios α_b, α_j, α_g, α_e.
+    pub alpha_b: f64,
+    /// α_j = m_j/m_r.
+    pub alpha_j: f64,
+    /// α_g = m_g/m_r.
+    pub alpha_g: f64,
+    /// α_e = m_e/m_r.
+    pub alpha_e: f64,
+    /// Damping ratios ξ_i = c_i/(2 m_r ω_n).
+    pub xi_b: f64,
+    /// ξ_j.
+    pub xi_j: f64,
+    /// ξ_r (the default swept damping ratio).
+    pub xi_r: f64,
+    /// ξ_g.
+    pub xi_g: f64,
+    /// ξ_m (mesh).
+    pub xi_m: f64,
+    /// κ_1 = k_s1/k.
+    pub kappa_1: f64,
+    /// κ_3 = k_s2 C²/k.
+    pub kappa_3: f64,
+    /// κ_g = k_g/k.
+    pub kappa_g: f64,
+    /// κ_m = k_m0/k.
+    pub kappa_m: f64,
+    /// Speed-independent bearing number σ = μRL³/(4 m_r C³ ω_n).
+    pub sigma: f64,
+    /// Gravity group G = g/(C ω_n²).
+    pub gravity: f64,
+    /// ρ̂ = ρ_u/C.
+    pub unbalance: f64,
+    /// β = b/C.
+    pub backlash: f64,
+    /// ê_a = e_a/C.
+    pub transmission_error: f64,
+    /// f̂_0 = F_0/(kC).
+    pub preload: f64,
+    /// Quadratic housing damping group c_q C/m_b (V4).
+    pub quadratic_damping: f64,
+    /// Mean Reynolds number Re = ρ_w ω R C/μ.
+    pub reynolds: f64,
+    /// Turbulence multiplier T(Re) applied to the film force.
+    pub turbulence_factor: f64,
+    /// Conversion of the long-bearing force unit to F_B: 24 R²/L².
+    pub long_to_short: f64,
+    /// Pinion teeth z_p.
+    pub teeth: f64,
+    /// ε_m.
+    pub mesh_variation: f64,
+}
+
+impl Groups {
+    /// Computes every group from dimensional parameters at speed ratio `s` (spec §4, [REC]:
+    /// recomputed at each s).
+    pub fn new(p: &Parameters, o: &Options, s: f64) -> Groups {
+        let k = p.shaft_stiffness_n_per_m;
+        let m_r = p.rotor_mass_kg;
+        let c = p.radial_clearance_m;
+        let wn = match o.natural_frequency {
+            NaturalFrequency::Shaft => (k / m_r).sqrt(),
+            NaturalFrequency::Suspension => {
+                (p.suspension_stiffness_n_per_m / p.housing_mass_kg).sqrt()
+            }
+        };
+        let w = s * wn;
+        let two = 2.0 * m_r * wn;
+        let m_e = p.equivalent_mesh_mass_kg();
+        let re = p.density_kg_per_m3 * w * p.bearing_radius_m * c / p.viscosity_pa_s;
+        let long = matches!(o.film_law, FilmLaw::LongPiFilm);
+        let laminar = o
+            .turbulence
+            .laminar_below_transition
+            .is_some_and(|rc| re < rc);
+        let tf = if laminar {
+            1.0
+        } else if long {
+            o.turbulence.model.long_factor(re)
+        } else {
+            o.turbulence.model.short_factor(re)
+        };
+        Groups {
+            speed_ratio: s,
+            natural_frequency_rad_s: wn,
+            spin_rad_s: w,
+            alpha_b: p.housing_mass_kg / m_r,
+            alpha_j: p.journal_mass_kg / m_r,
+            alpha_g: p.gear_mass_kg / m_r,
+            alpha_e: m_e / m_r,
+            xi_b: p.housing_damping_ns_per_m / two,
+            xi_j: p.journal_damping_ns_per_m / two,
+            xi_r: p.rotor_damping_ns_per_m / two,
+            xi_g: p.gear_support_damping_ns_per_m / two,
+            xi_m: p.mesh_damping_ns_per_m() / two,
+            kappa_1: p.suspension_stiffness_n_per_m / k,
+            kappa_3: p.suspension_cubic_stiffness_n_per_m3 * c * c / k,
+            kappa_g: p.gear_support_stiffness_n_per_m / k,
+            kappa_m: p.mesh_stiffness_n_per_m / k,
+            sigma: p.viscosity_pa_s * p.bearing_radius_m * p.bearing_length_m.powi(3)
+                / (4.0 * m_r * c.powi(3) * wn),
+            gravity: p.gravity_m_per_s2 / (c * wn * wn),
+            unbalance: p.unbalance_m / c,
+            backlash: p.half_backlash_m / c,
+            transmission_error: p.transmission_error_m / c,
+            preload: p.preload_n / (k * c),
+            quadratic_damping: p.housing_quadratic_damping_ns2_per_m2 * c / p.housing_mass_kg,
+            reynolds: re,
+            turbulence_factor: tf,
+            long_to_short: 24.0 * p.bearing_radius_m.powi(2) / p.bearing_length_m.powi(2),
+            teeth: p.pinion_teeth,
+            mesh_variation: p.mesh_stiffness_variation,
+        }
+    }
+}
+
+/// Explicit-time inputs at one τ: the forcing phases and the mesh-stiffness factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forcing {
+    /// cos τ (unbalance).
+    pub cos_spin: f64,
+    /// sin τ.
+    pub sin_spin: f64,
+    /// Mesh-stiffness factor k_m(τ)/k_m0.
+    pub mesh_factor: f64,
+    /// ê(τ) = ê_a sin z_p τ.
+    pub error: f64,
+    /// ê′(τ) = ê_a z_p cos z_p τ.
+    pub error_rate: f64,
+}
+
+/// The seed-000 model at one speed ratio, ready to integrate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterGearRotor {
+    groups: Groups,
+    options: Options,
+    // Precomputed coefficients of the right-hand side (names follow docs/theory.md §2).
+    cb1: f64,
+    cb2: f64,
+    cbf: f64,
+    cbq: f64,
+    cj1: f64,
+    cj2: f64,
+    cjf: f64,
+    cr1: f64,
+    cr2: f64,
+    cg1: f64,
+    cg2: f64,
+    cgf: f64,
+    cm1: f64,
+    cm2: f64,
+    gs: f64,
+    f0s: f64,
+    inv_ae: f64,
+    nx: f64,
+    ny: f64,
+    q_frozen: f64,
+    e_limit2: f64,
+}
+
+impl WaterGearRotor {
+    /// Builds the model at speed ratio `s` from validated parameters and options.
+    pub fn new(p: &Parameters, o: &Options, s: f64) -> Result<Self, InputError> {
+        p.validate("parameters.")?;
+        o.validate("model.")?;
+        require_positive("speed_ratio", s)?;
+        let g = Groups::new(p, o, s);
+        let s2 = s * s;
+        let fb = g.sigma / s;
+        let (nx, ny) = o.line_of_action.unit_vector();
+        Ok(WaterGearRotor {
+            cb1: 2.0 * g.xi_b / (g.alpha_b * s),
+            cb2: 1.0 / (g.alpha_b * s2),
+            cbf: fb * g.turbulence_factor / g.alpha_b,
+            cbq: g.quadratic_damping,
+            cj1: 2.0 * g.xi_j / (g.alpha_j * s),
+            cj2: 1.0 / (2.0 * g.alpha_j * s2),
+            cjf: fb * g.turbulence_factor / g.alpha_j,
+            cr1: 2.0 * g.xi_r / s,
+            cr2: 1.0 / s2,
+            cg1: 2.0 * g.xi_g / (g.alpha_g * s),
+            cg2: g.kappa_g / (g.alpha_g * s2),
+            cgf: 1.0 / g.alpha_g,
+            cm1: g.kappa_m / s2,
+            cm2: 2.0 * g.xi_m / s,
+            gs: g.gravity / s2,
+            f0s: g.preload / s2,
+            inv_ae: 1.0 / g.alpha_e,
+            nx,
+            ny,
+            q_frozen: g.backlash + g.preload / g.kappa_m,
+            e_limit2: o.eccentricity_limit * o.eccentricity_limit,
+            groups: g,
+            options: *o,
+        })
+    }
+
+    /// The dimensionless groups in use.
+    pub fn groups(&self) -> &Groups {
+        &self.groups
+    }
+
+    /// The modelling options in use.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// The spec §11 initial state (y_b = −0.1, y_j = −0.4, y_r = −0.45, all else 0); with
+    /// frozen torsion, q starts at its static wind-up.
+    pub fn default_initial_state(&self) -> [f64; STATES] {
+        let mut x = [0.0; STATES];
+        x[index::Y_B] = -0.1;
+        x[index::Y_J] = -0.4;
+        x[index::Y_R] = -0.45;
+        if self.options.torsion == Torsion::Frozen {
+            x[index::Q] = self.q_frozen;
+        }
+        x
+    }
+
+    /// Static wind-up q₀ = β + f̂₀/κ_m of variant V1.
+    pub fn frozen_wind_up(&self) -> f64 {
+        self.q_frozen
+    }
+
+    /// Film eccentricity ratio |(x_j − x_b, y_j − y_b)| of a state.
+    pub fn eccentricity_ratio(x: &[f64; STATES]) -> f64 {
+        (x[index::X_J] - x[index::X_B]).hypot(x[index::Y_J] - x[index::Y_B])
+    }
+
+    /// `true` when the forcing is 2π-periodic in τ (integer tooth number), so that a
+    /// once-per-revolution sample is an exact stroboscopic Poincaré section.
+    pub fn is_stroboscopic(&self) -> bool {
+        let z = self.groups.teeth;
+        (z - z.round()).abs() < 1e-12
+    }
+
+    /// The dimensionless film force (f_x, f_y) on the journal, in units of F_B, for a state.
+    #[inline(always)]
+    pub fn film_force(&self, z: &[f64; STATES]) -> [f64; 2] {
+        use index::*;
+        const V: usize = VELOCITY_OFFSET;
+        self.options.film_law.force_unit_spin(
+            z[X_J] - z[X_B],
+            z[Y_J] - z[Y_B],
+            z[X_J + V] - z[X_B + V],
+            z[Y_J + V] - z[Y_B + V],
+            self.groups.long_to_short,
+        )
+    }
+
+    /// Backlash dead-zone function f_b(δ) (spec §6), or δ when backlash is off.
+    #[inline(always)]
+    fn dead_zone(&self, d: f64) -> f64 {
+        if !self.options.backlash {
+            return d;
+        }
+        let b = self.groups.backlash;
+        if d > b {
+            d - b
+        } else if d < -b {
+            d + b
+        } else {
+            0.0
+        }
+    }
+}
+
+impl DynamicalSystem<STATES> for WaterGearRotor {
+    type Inputs = Forcing;
+
+    #[inline]
+    fn inputs(&self, t: f64) -> Forcing {
+        let g = &self.groups;
+        // Reduce the phases to [0, 2π) before the trigonometric calls so that long runs keep
+        // full accuracy.
+        let ts = t.rem_euclid(TAU);
+        let (sin_spin, cos_spin) = ts.sin_cos();
+        let zm = (g.teeth * t).rem_euclid(TAU);
+        let (sm, cm) = zm.sin_cos();
+        let mesh_factor = match self.options.mesh_stiffness {
+            MeshStiffness::Sinusoidal => 1.0 + g.mesh_variation * cm,
+            MeshStiffness::Rectangular { contact_ratio } => {
+                let frac = zm / TAU;
+                if frac < contact_ratio - 1.0 {
+                    1.0 + g.mesh_variation
+                } else {
+                    1.0 - g.mesh_variation
+                }
+            }
+        };
+        Forcing {
+            cos_spin,
+            sin_spin,
+            mesh_factor,
+            error: g.transmission_error * sm,
+            error_rate: g.transmission_error * g.teeth * cm,
+        }
+    }
+
+    #[inline(always)]
+    fn rhs_with(&self, _t: f64, u: &Forcing, z: &[f64; STATES], o: &mut [f64; STATES]) {
+        use index::*;
+        const V: usize = VELOCITY_OFFSET;
+        let [fx, fy] = self.film_force(z);
+        let frozen = self.options.torsion == Torsion::Frozen;
+        let (q, vq) = if frozen {
+            (self.q_frozen, 0.0)
+        } else {
+            (z[Q], z[Q + V])
+        };
+        let dl = (z[X_R] - z[X_G]) * self.nx + (z[Y_R] - z[Y_G]) * self.ny + q - u.error;
+        let dld = (z[X_R + V] - z[X_G + V]) * self.nx + (z[Y_R + V] - z[Y_G + V]) * self.ny + vq
+            - u.error_rate;
+        let fm = self.cm1 * u.mesh_factor * self.dead_zone(dl) + self.cm2 * dld;
+        for i in 0..V {
+            o[i] = z[i + V];
+        }
+        let (vxb, vyb) = (z[X_B + V], z[Y_B + V]);
+        let (xb, yb) = (z[X_B], z[Y_B]);
+        o[X_B + V] = -self.cb1 * vxb
+            - self.cbq * vxb * vxb.abs()
+            - (self.groups.kappa_1 * xb + self.groups.kappa_3 * xb * xb * xb) * self.cb2
+            - self.cbf * fx;
+        o[Y_B + V] = -self.cb1 * vyb
+            - self.cbq * vyb * vyb.abs()
+            - (self.groups.kappa_1 * yb + self.groups.kappa_3 * yb * yb * yb) * self.cb2
+            - self.cbf * fy
+            - self.gs;
+        o[X_J + V] = -self.cj1 * z[X_J + V] - (z[X_J] - z[X_R]) * self.cj2 + self.cjf * fx;
+        o[Y_J + V] =
+            -self.cj1 * z[Y_J + V] - (z[Y_J] - z[Y_R]) * self.cj2 + self.cjf * fy - self.gs;
+        let rho = self.groups.unbalance;
+        o[X_R + V] =
+            -self.cr1 * z[X_R + V] - (z[X_R] - z[X_J]) * self.cr2 + rho * u.cos_spin - fm * self.nx;
+        o[Y_R + V] = -self.cr1 * z[Y_R + V] - (z[Y_R] - z[Y_J]) * self.cr2 + rho * u.sin_spin
+            - fm * self.ny
+            - self.gs;
+        o[X_G + V] = -self.cg1 * z[X_G + V] - self.cg2 * z[X_G] + fm * self.nx * self.cgf;
+        o[Y_G + V] = -self.cg1 * z[Y_G + V] - self.cg2 * z[Y_G] + fm * self.ny * self.cgf - self.gs;
+        if frozen {
+            o[Q] = 0.0;
+            o[Q + V] = 0.0;
+        } else {
+            o[Q + V] = (self.f0s - fm) * self.inv_ae;
+        }
+    }
+
+    fn input_period(&self) -> Option<f64> {
+        self.is_stroboscopic().then_some(TAU)
+    }
+
+    /// Squeeze-film damping rate per unit τ (spec §7.2):
+    /// `(σT/s)(1/α_j + 1/α_b)·2π(1+2ε²)/(1−ε²)^{5/2}`.
+    fn stiffness_rate(&self, z: &[f64; STATES]) -> Option<f64> {
+        let g = &self.groups;
+        let e2 = {
+            let dx = z[index::X_J] - z[index::X_B];
+            let dy = z[index::Y_J] - z[index::Y_B];
+            (dx * dx + dy * dy).min(0.999_999)
+        };
+        let one = 1.0 - e2;
+        let film = g.sigma * g.turbulence_factor / g.speed_ratio
+            * (1.0 / g.alpha_j + 1.0 / g.alpha_b)
+            * 2.0
+            * PI
+            * (1.0 + 2.0 * e2)
+            / (one * one * one.sqrt());
+        Some(film)
+    }
+
+    fn check_state(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
+        for (index, v) in z.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(StateFault::NonFinite { index });
+            }
+        }
+        let dx = z[index::X_J] - z[index::X_B];
+        let dy = z[index::Y_J] - z[index::Y_B];
+        let e2 = dx * dx + dy * dy;
+        if e2 >= self.e_limit2 {
+            return Err(StateFault::FilmRupture {
+                eccentricity_ratio: e2.sqrt(),
+            });
+        }
+        Ok(())
+    }
+}
