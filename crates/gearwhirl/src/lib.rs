@@ -8,7 +8,10 @@
 //! ([`system::DynamicalSystem`]), a *method* says how it is advanced ([`integrate`]), and a
 //! *result* says what came out (in [`analysis`]).
 
+pub mod analysis;
+pub mod config;
 pub mod error;
 pub mod integrate;
+pub mod io;
 pub mod model;
 pub mod system;

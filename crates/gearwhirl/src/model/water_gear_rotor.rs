@@ -53,8 +53,10 @@ pub const STATE_NAMES: [&str; STATES] = [
     "dx_r", "dy_r", "dx_g", "dy_g", "dq",
 ];
 
-/// Dimensional (SI) parameters of the system. Defaults: spec §11.
-#[derive(Debug, Clone, PartialEq)]
+/// Dimensional (SI) parameters of the system. Defaults: spec §11. In a study file they form
+/// the `[parameters]` table; every key is optional and an unknown key is an error.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Parameters {
     /// Rotor disc + pinion mass m_r [kg].
     pub rotor_mass_kg: f64,

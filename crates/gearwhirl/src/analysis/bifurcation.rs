@@ -1,0 +1,410 @@
+//! Bifurcation sweeps: the stroboscopic section of the steady response at each value of a
+//! parameter, with a fresh start at every point or continuation from the previous point.
+//!
+//! - **Fresh start** ([`Continuation::None`]): every point starts from the model's default
+//!   initial state; the points run in parallel (rayon) and are collected by index, so the
+//!   result is identical bit for bit to a serial run.
+//! - **Continuation** ([`Continuation::Forward`], [`Continuation::Backward`],
+//!   [`Continuation::Both`]): each point starts from the final state of the previous point of
+//!   its branch (which ends at τ = 2πn, so the forcing phase matches). A branch is serial by
+//!   nature; with `Both` the two branches run in parallel. Comparing the branches reveals
+//!   hysteresis and coexisting attractors. After a point that failed, the next one starts
+//!   fresh.
+//!
+//! A sweep never aborts on one bad point: each point carries a [`PointStatus`]. With a
+//! [`PointStore`] every finished point is saved at once, and a resumed sweep only computes the
+//! missing points.
+
+use super::response::{run_response, ResponseSettings};
+use crate::integrate::RunStatus;
+use crate::system::DynamicalSystem;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// How the initial state of each point is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Continuation {
+    /// Every point starts from the default initial state (parallel over points).
+    None,
+    /// Continuation in increasing order of the sweep values.
+    Forward,
+    /// Continuation in decreasing order.
+    Backward,
+    /// Both branches (run in parallel with each other).
+    Both,
+}
+
+/// Which branch a point belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Branch {
+    /// Fresh start at every point.
+    Fresh,
+    /// Forward continuation.
+    Forward,
+    /// Backward continuation.
+    Backward,
+}
+
+impl Branch {
+    /// Lower-case name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Branch::Fresh => "fresh",
+            Branch::Forward => "forward",
+            Branch::Backward => "backward",
+        }
+    }
+}
+
+/// The outcome of one point, in a form that can be stored and compared.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointStatus {
+    /// `ok`, `diverged`, `error_too_large`, `step_limit`, `stopped` or `invalid_input`.
+    pub label: String,
+    /// Human-readable detail (empty for `ok`).
+    pub detail: String,
+    /// Time τ of the failure, if any.
+    pub t: Option<f64>,
+    /// For plain RK4: `false` when the stiffness estimate exceeded the stability limit or the
+    /// measured local error exceeded the tolerance (the point may have settled on a wrong orbit).
+    pub reliable: bool,
+}
+
+impl PointStatus {
+    /// Status of a finished run.
+    pub fn from_run(status: &RunStatus, reliable: bool) -> Self {
+        let t = match status {
+            RunStatus::Completed => None,
+            RunStatus::Diverged { t, .. }
+            | RunStatus::ErrorTooLarge { t, .. }
+            | RunStatus::StepLimit { t }
+            | RunStatus::Stopped { t } => Some(*t),
+        };
+        PointStatus {
+            label: status.label().to_string(),
+            detail: if status.is_ok() {
+                String::new()
+            } else {
+                status.to_string()
+            },
+            t,
+            reliable,
+        }
+    }
+
+    /// `true` when the point's section can be used.
+    pub fn is_ok(&self) -> bool {
+        self.label == "ok" || self.label == "stopped"
+    }
+}
+
+/// One point of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// Index of the value in the sweep's value list.
+    pub index: usize,
+    /// The parameter value.
+    pub value: f64,
+    /// Branch of the point.
+    pub branch: Branch,
+    /// Outcome.
+    pub status: PointStatus,
+    /// Stroboscopic section: full states (rows), empty if the run failed.
+    pub section: Vec<Vec<f64>>,
+    /// State at the end of the run (the continuation start of the next point).
+    pub final_state: Vec<f64>,
+    /// Largest step-doubling local-error estimate seen.
+    pub max_error_estimate: f64,
+    /// Largest number of RK4 sub-steps per output step.
+    pub max_substeps: u32,
+    /// Wall time of the point [s] (not part of the comparison of results).
+    pub wall_seconds: f64,
+}
+
+impl SweepPoint {
+    /// Section values of state component `i`.
+    pub fn component(&self, i: usize) -> Vec<f64> {
+        self.section.iter().map(|r| r[i]).collect()
+    }
+
+    /// Compares everything but the wall time.
+    pub fn same_result(&self, other: &SweepPoint) -> bool {
+        let a = (
+            self.index,
+            self.value.to_bits(),
+            self.branch,
+            &self.status,
+            &self.section,
+            &self.final_state,
+        );
+        let b = (
+            other.index,
+            other.value.to_bits(),
+            other.branch,
+            &other.status,
+            &other.section,
+            &other.final_state,
+        );
+        a == b
+    }
+}
+
+/// Where finished points are saved as they complete (for `--resume`).
+pub trait PointStore: Sync {
+    /// A previously saved point, if any.
+    fn load(&self, branch: Branch, index: usize) -> Option<SweepPoint>;
+    /// Saves a finished point (atomically).
+    fn save(&self, point: &SweepPoint) -> std::io::Result<()>;
+}
+
+/// A [`PointStore`] holding one JSON file per point in a folder.
+#[derive(Debug, Clone)]
+pub struct DirectoryStore {
+    /// The folder.
+    pub dir: PathBuf,
+}
+
+impl DirectoryStore {
+    /// A store in `dir` (created on first save).
+    pub fn new(dir: impl AsRef<Path>) -> Self {
+        DirectoryStore {
+            dir: dir.as_ref().to_path_buf(),
+        }
+    }
+
+    fn path(&self, branch: Branch, index: usize) -> PathBuf {
+        self.dir.join(format!("{}-{index:05}.json", branch.name()))
+    }
+}
+
+impl PointStore for DirectoryStore {
+    fn load(&self, branch: Branch, index: usize) -> Option<SweepPoint> {
+        let text = std::fs::read_to_string(self.path(branch, index)).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    fn save(&self, point: &SweepPoint) -> std::io::Result<()> {
+        std::fs::create_dir_all(&self.dir)?;
+        let text = serde_json::to_string(point).map_err(std::io::Error::other)?;
+        crate::io::write_atomic(&self.path(point.branch, point.index), text.as_bytes())
+    }
+}
+
+/// A finished sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BifurcationDiagram {
+    /// Name of the swept parameter.
+    pub parameter: String,
+    /// The sweep values, in the order given.
+    pub values: Vec<f64>,
+    /// How initial states were chosen.
+    pub continuation: Continuation,
+    /// All points: for each branch, in the order of `values`.
+    pub points: Vec<SweepPoint>,
+}
+
+impl BifurcationDiagram {
+    /// Points of one branch, in the order of `values`.
+    pub fn branch(&self, branch: Branch) -> impl Iterator<Item = &SweepPoint> {
+        self.points.iter().filter(move |p| p.branch == branch)
+    }
+
+    /// Number of points whose status is not ok.
+    pub fn failures(&self) -> usize {
+        self.points.iter().filter(|p| !p.status.is_ok()).count()
+    }
+}
+
+/// Runs one point: builds the model at `value`, integrates from `start` (or the model's
+/// default initial state).
+fn run_point<S, B, const N: usize>(
+    build: &B,
+    index: usize,
+    value: f64,
+    branch: Branch,
+    start: Option<[f64; N]>,
+    settings: &ResponseSettings,
+    reliability_tolerance: f64,
+) -> SweepPoint
+where
+    S: DynamicalSystem<N>,
+    B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
+{
+    match build(value) {
+        Err(message) => SweepPoint {
+            index,
+            value,
+            branch,
+            status: PointStatus {
+                label: "invalid_input".into(),
+                detail: message,
+                t: None,
+                reliable: false,
+            },
+            section: Vec::new(),
+            final_state: Vec::new(),
+            max_error_estimate: f64::NAN,
+            max_substeps: 0,
+            wall_seconds: 0.0,
+        },
+        Ok((sys, x_default)) => {
+            let x0 = start.unwrap_or(x_default);
+            let r = run_response(&sys, x0, settings);
+            let ok = r.report.status.is_ok();
+            let reliable = !r.report.unreliable(reliability_tolerance);
+            SweepPoint {
+                index,
+                value,
+                branch,
+                status: PointStatus::from_run(&r.report.status, reliable),
+                section: if ok {
+                    r.section.points.iter().map(|p| p.to_vec()).collect()
+                } else {
+                    Vec::new()
+                },
+                final_state: r.report.x.to_vec(),
+                max_error_estimate: r.report.max_error_estimate,
+                max_substeps: r.report.max_substeps,
+                wall_seconds: r.wall_seconds,
+            }
+        }
+    }
+}
+
+/// Settings of a sweep beyond the response settings.
+pub struct SweepOptions<'a> {
+    /// How initial states are chosen.
+    pub continuation: Continuation,
+    /// Save / resume finished points.
+    pub store: Option<&'a dyn PointStore>,
+    /// Called once per finished point (from worker threads).
+    pub progress: &'a (dyn Fn(&SweepPoint) + Sync),
+    /// Local-error level above which a plain-RK4 point is flagged unreliable.
+    pub reliability_tolerance: f64,
+    /// Run fresh-start points in parallel (results are identical either way).
+    pub parallel: bool,
+}
+
+/// Runs a sweep of `parameter` over `values`. `build(value)` returns the model at that value
+/// and its default initial state, or a message for an invalid value.
+pub fn run_sweep<S, B, const N: usize>(
+    parameter: &str,
+    values: &[f64],
+    build: B,
+    settings: &ResponseSettings,
+    opts: &SweepOptions<'_>,
+) -> BifurcationDiagram
+where
+    S: DynamicalSystem<N>,
+    B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
+{
+    use rayon::prelude::*;
+    let tol = opts.reliability_tolerance;
+    let finish = |p: SweepPoint| {
+        if let Some(store) = opts.store {
+            // A failed save only costs a recomputation on resume; report it as a warning.
+            if let Err(e) = store.save(&p) {
+                eprintln!("warning: could not save sweep point {}: {e}", p.index);
+            }
+        }
+        (opts.progress)(&p);
+        p
+    };
+    let fresh = |i: usize| -> SweepPoint {
+        if let Some(p) = opts.store.and_then(|s| s.load(Branch::Fresh, i)) {
+            if p.value.to_bits() == values[i].to_bits() {
+                (opts.progress)(&p);
+                return p;
+            }
+        }
+        finish(run_point(
+            &build,
+            i,
+            values[i],
+            Branch::Fresh,
+            None,
+            settings,
+            tol,
+        ))
+    };
+    let chain = |branch: Branch| -> Vec<SweepPoint> {
+        let mut order: Vec<usize> = (0..values.len()).collect();
+        order.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+        if branch == Branch::Backward {
+            order.reverse();
+        }
+        let mut out: Vec<Option<SweepPoint>> = vec![None; values.len()];
+        let mut start: Option<[f64; N]> = None;
+        for &i in &order {
+            let loaded = opts
+                .store
+                .and_then(|s| s.load(branch, i))
+                .filter(|p| p.value.to_bits() == values[i].to_bits());
+            let p = match loaded {
+                Some(p) => {
+                    (opts.progress)(&p);
+                    p
+                }
+                None => finish(run_point(
+                    &build, i, values[i], branch, start, settings, tol,
+                )),
+            };
+            start = if p.status.is_ok() && p.final_state.len() == N {
+                let mut x = [0.0; N];
+                x.copy_from_slice(&p.final_state);
+                Some(x)
+            } else {
+                None
+            };
+            out[i] = Some(p);
+        }
+        out.into_iter()
+            .map(|p| p.expect("every index visited"))
+            .collect()
+    };
+    let points = match opts.continuation {
+        Continuation::None => {
+            if opts.parallel {
+                (0..values.len()).into_par_iter().map(fresh).collect()
+            } else {
+                (0..values.len()).map(fresh).collect()
+            }
+        }
+        Continuation::Forward => chain(Branch::Forward),
+        Continuation::Backward => chain(Branch::Backward),
+        Continuation::Both => {
+            let (mut f, b) = if opts.parallel {
+                rayon::join(|| chain(Branch::Forward), || chain(Branch::Backward))
+            } else {
+                (chain(Branch::Forward), chain(Branch::Backward))
+            };
+            f.extend(b);
+            f
+        }
+    };
+    BifurcationDiagram {
+        parameter: parameter.to_string(),
+        values: values.to_vec(),
+        continuation: opts.continuation,
+        points,
+    }
+}
+
+/// `steps` values evenly spaced from `from` to `to` inclusive (`steps ≥ 2`), or `[from]`.
+pub fn linspace(from: f64, to: f64, steps: usize) -> Vec<f64> {
+    if steps <= 1 {
+        return vec![from];
+    }
+    let d = (to - from) / (steps - 1) as f64;
+    (0..steps)
+        .map(|i| {
+            if i + 1 == steps {
+                to
+            } else {
+                from + i as f64 * d
+            }
+        })
+        .collect()
+}

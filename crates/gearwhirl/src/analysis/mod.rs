@@ -1,0 +1,3 @@
+//! The *result* role: analyses of trajectories and of families of trajectories.
+pub mod bifurcation;
+pub mod response;

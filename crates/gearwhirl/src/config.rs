@@ -1,0 +1,953 @@
+//! Study files: serde structs 1:1 with the TOML, then validated into [`Study`].
+//!
+//! A study file names a preset and overrides what it needs:
+//!
+//! ```toml
+//! preset = "water-gear-rotor"
+//! [parameters]            # dimensional, SI units in the key names (all optional)
+//! radial_clearance_m = 1.0e-4
+//! [model]
+//! speed_ratio = 1.0       # s = ω/ω_n
+//! [integration]
+//! transient_revolutions = 800
+//! [[analysis]]
+//! kind = "bifurcation"
+//! param = "s"
+//! from = 0.1
+//! to = 6.1
+//! steps = 601
+//! ```
+//!
+//! Every table denies unknown keys. Validation happens once, here, with an error that names
+//! the field, the value and the allowed range ([`InputError`]); kernels carry no checks.
+
+use crate::analysis::bifurcation::Continuation;
+use crate::analysis::response::ResponseSettings;
+use crate::error::{require_finite, require_positive, InputError};
+use crate::integrate::rk4::Rk4Mode;
+use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
+use crate::model::bearing::FilmLaw;
+use crate::model::water_gear_rotor::{
+    LineOfAction, MeshStiffness, NaturalFrequency, Options, Parameters, Torsion, WaterGearRotor,
+    STATES, STATE_NAMES,
+};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Names of the presets this version knows.
+pub const PRESETS: [&str; 1] = ["water-gear-rotor"];
+
+/// A study file as written (before validation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStudy {
+    /// Model preset: `water-gear-rotor` (seed 000).
+    pub preset: String,
+    /// Optional title used in figures and the manifest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<String>,
+    /// Dimensional parameters (SI).
+    #[serde(default)]
+    pub parameters: Parameters,
+    /// Model options and the operating point.
+    #[serde(default)]
+    pub model: RawModel,
+    /// Initial state overrides, by state name (`x_b`, `y_j`, `dq`, …), in units of C.
+    #[serde(default)]
+    pub initial: BTreeMap<String, f64>,
+    /// Integration settings.
+    #[serde(default)]
+    pub integration: RawIntegration,
+    /// Output settings.
+    #[serde(default)]
+    pub output: RawOutput,
+    /// Analyses run by `gearwhirl run`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub analysis: Vec<RawAnalysis>,
+}
+
+/// Film law names in study files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FilmLawName {
+    /// Capone short-bearing closed form (default).
+    ShortCapone,
+    /// Polar π-film short bearing.
+    ShortPiFilm,
+    /// Long bearing, π-film.
+    LongPiFilm,
+}
+
+/// Turbulence model names in study files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurbulenceName {
+    /// No turbulence correction (k = 12).
+    Laminar,
+    /// Ng–Pan (Taylor–Dowson fit), default.
+    NgPan,
+    /// Constantinescu.
+    Constantinescu,
+    /// Hirs bulk flow.
+    Hirs,
+}
+
+/// Torsion variant names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TorsionName {
+    /// q is a degree of freedom (default).
+    Dynamic,
+    /// Variant V1: q frozen at the static wind-up.
+    Frozen,
+}
+
+/// Line-of-action names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineOfActionName {
+    /// n = (1, 0) (default).
+    Horizontal,
+    /// n = (0, 1).
+    Vertical,
+    /// n = (cos α, sin α), α = `pressure_angle_deg`.
+    PressureAngle,
+}
+
+/// Mesh-stiffness form names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshStiffnessName {
+    /// k_m0 [1 + ε_m cos z_p τ] (default).
+    Sinusoidal,
+    /// Rectangular single/double-tooth wave with `contact_ratio`.
+    Rectangular,
+}
+
+/// Natural-frequency definitions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NaturalFrequencyName {
+    /// ω_n = √(k/m_r) (default).
+    Shaft,
+    /// ω_n = √(k_s1/m_b).
+    Suspension,
+}
+
+/// Integration method names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodName {
+    /// RK4 with automatic sub-steps by step doubling (default).
+    Rk4Substep,
+    /// Plain fixed-step RK4 (the paper's method) with a sparse error probe.
+    Rk4Plain,
+}
+
+/// The `[model]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawModel {
+    /// Speed ratio s = ω/ω_n [-].
+    pub speed_ratio: f64,
+    /// Film force law.
+    pub film_law: FilmLawName,
+    /// Turbulence model.
+    pub turbulence: TurbulenceName,
+    /// If set, the flow is laminar below this mean Reynolds number (e.g. Taylor's
+    /// 41.3√(R/C) ≈ 924 for R/C = 500).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transition_reynolds: Option<f64>,
+    /// Torsion variant.
+    pub torsion: TorsionName,
+    /// Mesh line of action.
+    pub line_of_action: LineOfActionName,
+    /// Pressure angle for `line_of_action = "pressure-angle"` [deg].
+    pub pressure_angle_deg: f64,
+    /// Mesh-stiffness form.
+    pub mesh_stiffness: MeshStiffnessName,
+    /// Contact ratio for the rectangular mesh-stiffness form, in (1, 2).
+    pub contact_ratio: f64,
+    /// Backlash dead zone on (default) or off (linear mesh).
+    pub backlash: bool,
+    /// Definition of ω_n.
+    pub natural_frequency: NaturalFrequencyName,
+    /// Film eccentricity ratio at which a run is stopped as diverged (film closed).
+    pub eccentricity_limit: f64,
+}
+
+impl Default for RawModel {
+    fn default() -> Self {
+        RawModel {
+            speed_ratio: 1.0,
+            film_law: FilmLawName::ShortCapone,
+            turbulence: TurbulenceName::NgPan,
+            transition_reynolds: None,
+            torsion: TorsionName::Dynamic,
+            line_of_action: LineOfActionName::Horizontal,
+            pressure_angle_deg: 20.0,
+            mesh_stiffness: MeshStiffnessName::Sinusoidal,
+            contact_ratio: 1.6,
+            backlash: true,
+            natural_frequency: NaturalFrequencyName::Shaft,
+            eccentricity_limit: 0.9999,
+        }
+    }
+}
+
+/// The `[integration]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawIntegration {
+    /// `rk4-substep` (default) or `rk4-plain`.
+    pub method: MethodName,
+    /// Output steps per revolution; 600 gives the paper's Δτ = π/300.
+    pub steps_per_revolution: u32,
+    /// Revolutions discarded as transient (paper: 800).
+    pub transient_revolutions: u32,
+    /// Revolutions recorded (paper: 100, i.e. 60 000 samples).
+    pub recorded_revolutions: u32,
+    /// Local-error tolerance of the step-doubling estimate (units of C), also the level above
+    /// which a plain-RK4 run is flagged unreliable.
+    pub tolerance: f64,
+    /// Largest number of sub-steps per output step.
+    pub max_substeps: u32,
+    /// Plain RK4: measure the local error every this many steps (0 = never).
+    pub probe_interval: u32,
+    /// Stop as diverged when any |state| exceeds this (units of C).
+    pub divergence_bound: f64,
+}
+
+impl Default for RawIntegration {
+    fn default() -> Self {
+        RawIntegration {
+            method: MethodName::Rk4Substep,
+            steps_per_revolution: 600,
+            transient_revolutions: 800,
+            recorded_revolutions: 100,
+            tolerance: 1e-6,
+            max_substeps: 4096,
+            probe_interval: 64,
+            divergence_bound: 1.0e3,
+        }
+    }
+}
+
+/// The `[output]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawOutput {
+    /// Figure formats: any of `png`, `svg`.
+    pub formats: Vec<String>,
+    /// Decimation of recorded time series (1 = every output step).
+    pub series_every: u32,
+}
+
+impl Default for RawOutput {
+    fn default() -> Self {
+        RawOutput {
+            formats: vec!["png".into(), "svg".into()],
+            series_every: 1,
+        }
+    }
+}
+
+/// One `[[analysis]]` entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum RawAnalysis {
+    /// A bifurcation diagram over one parameter.
+    Bifurcation {
+        /// File-name stem (default `bifurcation-<param>`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Swept parameter (see [`sweep_parameter_help`]).
+        param: String,
+        /// First value.
+        from: f64,
+        /// Last value.
+        to: f64,
+        /// Number of values (≥ 1).
+        steps: usize,
+        /// `none` (default), `forward`, `backward` or `both`.
+        #[serde(default = "default_continuation")]
+        continuation: Continuation,
+        /// Plotted section signals (default x_b, x_g, x_r).
+        #[serde(default = "default_signals")]
+        signals: Vec<String>,
+    },
+    /// Orbit and Poincaré panels at a list of parameter values.
+    Orbits {
+        /// File-name stem (default `orbits-<param>`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Parameter (default `s`).
+        #[serde(default = "default_param")]
+        param: String,
+        /// Values.
+        values: Vec<f64>,
+        /// Revolutions of orbit drawn (the last ones recorded; default 20).
+        #[serde(default = "default_orbit_revs")]
+        revolutions_shown: u32,
+    },
+    /// Time series, section and spectra at the study's operating point.
+    Simulate {
+        /// File-name stem (default `simulate`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Signals of the spectra (default x_b, x_g, x_r).
+        #[serde(default = "default_signals")]
+        signals: Vec<String>,
+    },
+}
+
+fn default_continuation() -> Continuation {
+    Continuation::None
+}
+fn default_signals() -> Vec<String> {
+    vec!["x_b".into(), "x_g".into(), "x_r".into()]
+}
+fn default_param() -> String {
+    "s".into()
+}
+fn default_orbit_revs() -> u32 {
+    20
+}
+
+/// Figure formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureFormat {
+    /// PNG raster.
+    Png,
+    /// SVG vector.
+    Svg,
+}
+
+/// A validated analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Analysis {
+    /// Bifurcation diagram.
+    Bifurcation {
+        /// File stem.
+        name: String,
+        /// Canonical parameter.
+        param: SweepParameter,
+        /// Sweep values.
+        values: Vec<f64>,
+        /// Continuation.
+        continuation: Continuation,
+        /// Section signals (state indices).
+        signals: Vec<usize>,
+    },
+    /// Orbit/Poincaré panels.
+    Orbits {
+        /// File stem.
+        name: String,
+        /// Canonical parameter.
+        param: SweepParameter,
+        /// Values.
+        values: Vec<f64>,
+        /// Revolutions of orbit drawn.
+        revolutions_shown: u32,
+    },
+    /// Time series + section + spectra.
+    Simulate {
+        /// File stem.
+        name: String,
+        /// Spectrum signals (state indices).
+        signals: Vec<usize>,
+    },
+}
+
+/// A validated study: everything needed to build models and run analyses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// The raw form (echoed into manifests; used to derive sweep points).
+    pub raw: RawStudy,
+    /// Dimensional parameters.
+    pub parameters: Parameters,
+    /// Model options.
+    pub options: Options,
+    /// Speed ratio of the operating point.
+    pub speed_ratio: f64,
+    /// Initial-state overrides by index.
+    pub initial: Vec<(usize, f64)>,
+    /// Integration and recording settings.
+    pub response: ResponseSettings,
+    /// Local-error tolerance (also the reliability level of plain runs).
+    pub tolerance: f64,
+    /// Figure formats.
+    pub formats: Vec<FigureFormat>,
+    /// Analyses for `gearwhirl run`.
+    pub analyses: Vec<Analysis>,
+}
+
+/// A sweepable parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepParameter {
+    /// Speed ratio s.
+    SpeedRatio,
+    /// A damping ratio ξ_i = c_i/(2 m_r ω_n) of body `r`, `b`, `j` or `g`.
+    DampingRatio(char),
+    /// Any numeric key of the study, as a dotted path (`parameters.unbalance_m`).
+    Path(String),
+}
+
+impl SweepParameter {
+    /// Parses a parameter name: `s`/`speed_ratio`, `xi_r`/`damping_ratio`, `xi_b`, `xi_j`,
+    /// `xi_g`, a `[parameters]` key, or a dotted path.
+    pub fn parse(name: &str) -> Result<SweepParameter, InputError> {
+        let p = match name {
+            "s" | "speed_ratio" | "model.speed_ratio" => SweepParameter::SpeedRatio,
+            "xi" | "xi_r" | "damping_ratio" => SweepParameter::DampingRatio('r'),
+            "xi_b" => SweepParameter::DampingRatio('b'),
+            "xi_j" => SweepParameter::DampingRatio('j'),
+            "xi_g" => SweepParameter::DampingRatio('g'),
+            other => {
+                let path = if other.contains('.') {
+                    other.to_string()
+                } else {
+                    format!("parameters.{other}")
+                };
+                // Check that the path names an existing numeric key.
+                let v = toml::Value::try_from(RawStudy::minimal()).expect("serialisable");
+                match lookup(&v, &path) {
+                    Some(toml::Value::Float(_)) | Some(toml::Value::Integer(_)) => {}
+                    _ => {
+                        return Err(InputError::UnknownKey {
+                            key: name.to_string(),
+                            hint: Some(sweep_parameter_help().into()),
+                        })
+                    }
+                }
+                SweepParameter::Path(path)
+            }
+        };
+        Ok(p)
+    }
+
+    /// Axis label with symbol and unit.
+    pub fn label(&self) -> String {
+        match self {
+            SweepParameter::SpeedRatio => "speed ratio s = ω/ω_n".into(),
+            SweepParameter::DampingRatio(c) => format!("damping ratio ξ_{c}"),
+            SweepParameter::Path(p) => p.rsplit('.').next().unwrap_or(p).to_string(),
+        }
+    }
+
+    /// Short name for file names.
+    pub fn short(&self) -> String {
+        match self {
+            SweepParameter::SpeedRatio => "s".into(),
+            SweepParameter::DampingRatio(c) => format!("xi_{c}"),
+            SweepParameter::Path(p) => p.rsplit('.').next().unwrap_or(p).to_string(),
+        }
+    }
+}
+
+/// What a sweep parameter may be.
+pub fn sweep_parameter_help() -> &'static str {
+    "a parameter is `s` (speed ratio), `xi_r` (= damping_ratio), `xi_b`, `xi_j`, `xi_g`, a \
+     [parameters] key such as `unbalance_m`, or a dotted path such as `model.contact_ratio`"
+}
+
+fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
+    let mut cur = v;
+    for part in path.split('.') {
+        cur = cur.as_table()?.get(part)?;
+    }
+    Some(cur)
+}
+
+fn set_path(v: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), InputError> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut cur = v;
+    for (k, part) in parts.iter().enumerate() {
+        let table = cur.as_table_mut().ok_or_else(|| InputError::UnknownKey {
+            key: path.to_string(),
+            hint: Some(format!("`{}` is not a table", parts[..k].join("."))),
+        })?;
+        if k + 1 == parts.len() {
+            table.insert(part.to_string(), value);
+            return Ok(());
+        }
+        cur = table
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(Default::default()));
+    }
+    Ok(())
+}
+
+/// Parses the value of a `--set key=value`: a TOML value if it parses as one, else a string.
+pub fn parse_set_value(text: &str) -> toml::Value {
+    let doc = format!("v = {text}");
+    match doc.parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(text.into())),
+        Err(_) => toml::Value::String(text.to_string()),
+    }
+}
+
+fn toml_error(context: &str, e: impl std::fmt::Display) -> InputError {
+    InputError::invalid(context, e.to_string().trim().replace('\n', " "))
+}
+
+impl RawStudy {
+    /// The smallest valid study: the default preset with every default.
+    pub fn minimal() -> RawStudy {
+        RawStudy {
+            preset: PRESETS[0].into(),
+            title: None,
+            parameters: Parameters::default(),
+            model: RawModel::default(),
+            initial: BTreeMap::new(),
+            integration: RawIntegration::default(),
+            output: RawOutput::default(),
+            analysis: Vec::new(),
+        }
+    }
+
+    /// Parses a study from TOML text.
+    pub fn from_toml(text: &str, source: &str) -> Result<RawStudy, InputError> {
+        toml::from_str(text).map_err(|e| toml_error(source, e))
+    }
+
+    /// Applies `--set key=value` overrides (dotted keys; unknown keys are errors).
+    pub fn with_sets(&self, sets: &[(String, String)]) -> Result<RawStudy, InputError> {
+        if sets.is_empty() {
+            return Ok(self.clone());
+        }
+        let mut v = toml::Value::try_from(self).map_err(|e| toml_error("study", e))?;
+        for (key, text) in sets {
+            if key.is_empty() {
+                return Err(InputError::invalid("--set", "empty key"));
+            }
+            // Only existing keys may be set, except for optional ones and initial-state names.
+            let exists = lookup(&v, key).is_some();
+            let optional = matches!(key.as_str(), "title" | "model.transition_reynolds")
+                || key
+                    .strip_prefix("initial.")
+                    .is_some_and(|n| STATE_NAMES.contains(&n));
+            if !exists && !optional {
+                return Err(InputError::UnknownKey {
+                    key: key.clone(),
+                    hint: Some(
+                        "see `gearwhirl keys` or the study-file reference in the README".into(),
+                    ),
+                });
+            }
+            set_path(&mut v, key, parse_set_value(text))?;
+        }
+        let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
+        toml::from_str(&text).map_err(|e| toml_error("--set", e))
+    }
+
+    /// The study with a sweep parameter set to `value`.
+    pub fn with_parameter(
+        &self,
+        param: &SweepParameter,
+        value: f64,
+    ) -> Result<RawStudy, InputError> {
+        let mut r = self.clone();
+        match param {
+            SweepParameter::SpeedRatio => r.model.speed_ratio = value,
+            SweepParameter::DampingRatio(body) => {
+                let p = &r.parameters;
+                let wn = match r.model.natural_frequency {
+                    NaturalFrequencyName::Shaft => {
+                        (p.shaft_stiffness_n_per_m / p.rotor_mass_kg).sqrt()
+                    }
+                    NaturalFrequencyName::Suspension => {
+                        (p.suspension_stiffness_n_per_m / p.housing_mass_kg).sqrt()
+                    }
+                };
+                let c = 2.0 * value * p.rotor_mass_kg * wn;
+                let p = &mut r.parameters;
+                match body {
+                    'b' => p.housing_damping_ns_per_m = c,
+                    'j' => p.journal_damping_ns_per_m = c,
+                    'g' => p.gear_support_damping_ns_per_m = c,
+                    _ => p.rotor_damping_ns_per_m = c,
+                }
+            }
+            SweepParameter::Path(path) => {
+                let mut v = toml::Value::try_from(&r).map_err(|e| toml_error("study", e))?;
+                let current = lookup(&v, path).cloned();
+                let new = match current {
+                    Some(toml::Value::Integer(_)) if value.fract() == 0.0 => {
+                        toml::Value::Integer(value as i64)
+                    }
+                    _ => toml::Value::Float(value),
+                };
+                set_path(&mut v, path, new)?;
+                let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
+                r = toml::from_str(&text).map_err(|e| toml_error(path, e))?;
+            }
+        }
+        Ok(r)
+    }
+
+    /// Validates into a [`Study`].
+    pub fn validate(&self) -> Result<Study, InputError> {
+        if !PRESETS.contains(&self.preset.as_str()) {
+            return Err(InputError::invalid(
+                "preset",
+                format!(
+                    "unknown preset `{}`; known presets: {}",
+                    self.preset,
+                    PRESETS.join(", ")
+                ),
+            ));
+        }
+        self.parameters.validate("parameters.")?;
+        let m = &self.model;
+        require_positive("model.speed_ratio", m.speed_ratio)?;
+        require_finite("model.pressure_angle_deg", m.pressure_angle_deg)?;
+        let options = Options {
+            film_law: match m.film_law {
+                FilmLawName::ShortCapone => FilmLaw::ShortCapone,
+                FilmLawName::ShortPiFilm => FilmLaw::ShortPiFilm,
+                FilmLawName::LongPiFilm => FilmLaw::LongPiFilm,
+            },
+            turbulence: Turbulence {
+                model: match m.turbulence {
+                    TurbulenceName::Laminar => TurbulenceModel::Laminar,
+                    TurbulenceName::NgPan => TurbulenceModel::NgPan,
+                    TurbulenceName::Constantinescu => TurbulenceModel::Constantinescu,
+                    TurbulenceName::Hirs => TurbulenceModel::Hirs,
+                },
+                laminar_below_transition: m.transition_reynolds,
+            },
+            torsion: match m.torsion {
+                TorsionName::Dynamic => Torsion::Dynamic,
+                TorsionName::Frozen => Torsion::Frozen,
+            },
+            line_of_action: match m.line_of_action {
+                LineOfActionName::Horizontal => LineOfAction::Horizontal,
+                LineOfActionName::Vertical => LineOfAction::Vertical,
+                LineOfActionName::PressureAngle => {
+                    LineOfAction::PressureAngle(m.pressure_angle_deg)
+                }
+            },
+            mesh_stiffness: match m.mesh_stiffness {
+                MeshStiffnessName::Sinusoidal => MeshStiffness::Sinusoidal,
+                MeshStiffnessName::Rectangular => MeshStiffness::Rectangular {
+                    contact_ratio: m.contact_ratio,
+                },
+            },
+            backlash: m.backlash,
+            natural_frequency: match m.natural_frequency {
+                NaturalFrequencyName::Shaft => NaturalFrequency::Shaft,
+                NaturalFrequencyName::Suspension => NaturalFrequency::Suspension,
+            },
+            eccentricity_limit: m.eccentricity_limit,
+        };
+        options.validate("model.")?;
+
+        let mut initial = Vec::new();
+        for (name, &v) in &self.initial {
+            let Some(i) = STATE_NAMES.iter().position(|n| n == name) else {
+                return Err(InputError::UnknownKey {
+                    key: format!("initial.{name}"),
+                    hint: Some(format!("state names are {}", STATE_NAMES.join(", "))),
+                });
+            };
+            require_finite(&format!("initial.{name}"), v)?;
+            initial.push((i, v));
+        }
+
+        let it = &self.integration;
+        let positive_int = |field: &str, v: u32| {
+            if v == 0 {
+                Err(InputError::range(field, v, ">= 1"))
+            } else {
+                Ok(())
+            }
+        };
+        positive_int("integration.steps_per_revolution", it.steps_per_revolution)?;
+        positive_int("integration.recorded_revolutions", it.recorded_revolutions)?;
+        positive_int("integration.max_substeps", it.max_substeps)?;
+        require_positive("integration.tolerance", it.tolerance)?;
+        require_positive("integration.divergence_bound", it.divergence_bound)?;
+        let mode = match it.method {
+            MethodName::Rk4Plain => Rk4Mode::Plain {
+                probe_interval: it.probe_interval,
+            },
+            MethodName::Rk4Substep => Rk4Mode::SubStepped {
+                tolerance: it.tolerance,
+                max_substeps: it.max_substeps,
+            },
+        };
+        positive_int("output.series_every", self.output.series_every)?;
+        let response = ResponseSettings {
+            steps_per_revolution: it.steps_per_revolution,
+            transient_revolutions: it.transient_revolutions,
+            recorded_revolutions: it.recorded_revolutions,
+            mode,
+            record_series: false,
+            record_every: self.output.series_every,
+            divergence_bound: it.divergence_bound,
+        };
+        let mut formats = Vec::new();
+        for f in &self.output.formats {
+            formats.push(match f.as_str() {
+                "png" => FigureFormat::Png,
+                "svg" => FigureFormat::Svg,
+                other => {
+                    return Err(InputError::invalid(
+                        "output.formats",
+                        format!("unknown format `{other}`; allowed: png, svg"),
+                    ))
+                }
+            });
+        }
+
+        let signal_indices = |field: &str, names: &[String]| -> Result<Vec<usize>, InputError> {
+            if names.is_empty() {
+                return Err(InputError::invalid(field, "at least one signal is needed"));
+            }
+            names
+                .iter()
+                .map(|n| {
+                    STATE_NAMES
+                        .iter()
+                        .position(|s| s == n)
+                        .ok_or_else(|| InputError::UnknownKey {
+                            key: format!("{field}: {n}"),
+                            hint: Some(format!(
+                                "signals are state names: {}",
+                                STATE_NAMES.join(", ")
+                            )),
+                        })
+                })
+                .collect()
+        };
+        let mut analyses = Vec::new();
+        for (k, a) in self.analysis.iter().enumerate() {
+            let at = |f: &str| format!("analysis[{k}].{f}");
+            analyses.push(match a {
+                RawAnalysis::Bifurcation {
+                    name,
+                    param,
+                    from,
+                    to,
+                    steps,
+                    continuation,
+                    signals,
+                } => {
+                    let param = SweepParameter::parse(param)?;
+                    let values = sweep_values(&at(""), *from, *to, *steps)?;
+                    Analysis::Bifurcation {
+                        name: name
+                            .clone()
+                            .unwrap_or_else(|| format!("bifurcation-{}", param.short())),
+                        param,
+                        values,
+                        continuation: *continuation,
+                        signals: signal_indices(&at("signals"), signals)?,
+                    }
+                }
+                RawAnalysis::Orbits {
+                    name,
+                    param,
+                    values,
+                    revolutions_shown,
+                } => {
+                    let param = SweepParameter::parse(param)?;
+                    if values.is_empty() {
+                        return Err(InputError::invalid(
+                            at("values"),
+                            "at least one value is needed",
+                        ));
+                    }
+                    for v in values {
+                        require_finite(&at("values"), *v)?;
+                    }
+                    positive_int(&at("revolutions_shown"), *revolutions_shown)?;
+                    Analysis::Orbits {
+                        name: name
+                            .clone()
+                            .unwrap_or_else(|| format!("orbits-{}", param.short())),
+                        param,
+                        values: values.clone(),
+                        revolutions_shown: *revolutions_shown,
+                    }
+                }
+                RawAnalysis::Simulate { name, signals } => Analysis::Simulate {
+                    name: name.clone().unwrap_or_else(|| "simulate".into()),
+                    signals: signal_indices(&at("signals"), signals)?,
+                },
+            });
+        }
+        let study = Study {
+            raw: self.clone(),
+            parameters: self.parameters.clone(),
+            options,
+            speed_ratio: m.speed_ratio,
+            initial,
+            response,
+            tolerance: it.tolerance,
+            formats,
+            analyses,
+        };
+        // The initial state must be inside the clearance.
+        let model = study.model()?;
+        let x0 = study.initial_state(&model);
+        let e = WaterGearRotor::eccentricity_ratio(&x0);
+        if e >= 1.0 {
+            return Err(InputError::range(
+                "initial (film eccentricity |(x_j - x_b, y_j - y_b)|)",
+                e,
+                "[0, 1)",
+            ));
+        }
+        Ok(study)
+    }
+}
+
+/// Validated sweep values from `from`, `to`, `steps` (field names prefixed by `at`).
+pub fn sweep_values(at: &str, from: f64, to: f64, steps: usize) -> Result<Vec<f64>, InputError> {
+    require_finite(&format!("{at}from"), from)?;
+    require_finite(&format!("{at}to"), to)?;
+    if steps == 0 {
+        return Err(InputError::range(format!("{at}steps"), steps, ">= 1"));
+    }
+    if steps > 1 && to <= from {
+        return Err(InputError::range(
+            format!("{at}to"),
+            to,
+            format!("> from = {from} (an increasing range; use continuation = \"backward\" to sweep downwards)"),
+        ));
+    }
+    Ok(crate::analysis::bifurcation::linspace(from, to, steps))
+}
+
+impl Study {
+    /// Parses and validates TOML text with `--set` overrides.
+    pub fn from_toml(
+        text: &str,
+        source: &str,
+        sets: &[(String, String)],
+    ) -> Result<Study, InputError> {
+        RawStudy::from_toml(text, source)?
+            .with_sets(sets)?
+            .validate()
+    }
+
+    /// The model at the study's operating point.
+    pub fn model(&self) -> Result<WaterGearRotor, InputError> {
+        WaterGearRotor::new(&self.parameters, &self.options, self.speed_ratio)
+    }
+
+    /// The initial state: the model's default with the study's overrides.
+    pub fn initial_state(&self, model: &WaterGearRotor) -> [f64; STATES] {
+        let mut x = model.default_initial_state();
+        for &(i, v) in &self.initial {
+            x[i] = v;
+        }
+        x
+    }
+
+    /// The study with a sweep parameter set to `value`, validated.
+    pub fn at(&self, param: &SweepParameter, value: f64) -> Result<Study, InputError> {
+        self.raw.with_parameter(param, value)?.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err_of(text: &str) -> String {
+        Study::from_toml(text, "test.toml", &[])
+            .unwrap_err()
+            .to_string()
+    }
+
+    /// The minimal study validates and reproduces the default groups of spec §11.
+    #[test]
+    fn minimal_study_validates() {
+        let s = Study::from_toml("preset = \"water-gear-rotor\"", "t", &[]).unwrap();
+        let g = *s.model().unwrap().groups();
+        // Spec §11 "derived" column, quoted to 3–4 significant digits.
+        assert!((g.alpha_j - 0.1246).abs() < 1e-4);
+        assert!((g.natural_frequency_rad_s - 882.5).abs() < 0.1);
+        assert!((g.sigma - 0.02824).abs() < 1e-5);
+        assert!((g.gravity - 0.1260).abs() < 1e-4);
+        assert!((g.xi_r - 0.0371).abs() < 1e-4);
+        assert!((g.reynolds / 1.0 - 4404.0).abs() < 1.0);
+    }
+
+    /// Bad inputs name the field, the value and the range.
+    #[test]
+    fn bad_inputs_name_the_field() {
+        let e = err_of("preset = \"water-gear-rotor\"\n[parameters]\nradial_clearance_m = -1e-4");
+        assert!(
+            e.contains("parameters.radial_clearance_m")
+                && e.contains("-0.0001")
+                && e.contains("> 0"),
+            "{e}"
+        );
+        let e = err_of("preset = \"water-gear-rotor\"\n[parameters]\nclearance = 1");
+        assert!(e.contains("unknown field `clearance`"), "{e}");
+        let e = err_of("preset = \"water-gear-rotor\"\n[initial]\ny_j = 1.2");
+        assert!(e.contains("initial") && e.contains("[0, 1)"), "{e}");
+        let e = err_of("preset = \"water-gear-rotor\"\n[model]\nspeed_ratio = nan");
+        assert!(e.contains("model.speed_ratio") && e.contains("NaN"), "{e}");
+        let e = err_of("preset = \"water-gear-rotor\"\n[integration]\nsteps_per_revolution = 0");
+        assert!(e.contains("integration.steps_per_revolution"), "{e}");
+        let e = err_of(
+            "preset = \"water-gear-rotor\"\n[[analysis]]\nkind = \"bifurcation\"\nparam = \"s\"\nfrom = 2\nto = 1\nsteps = 5",
+        );
+        assert!(e.contains("analysis[0].to") && e.contains("> from"), "{e}");
+        let e = err_of("preset = \"water-gear-rotor\"\n[parameters]\nrotor_mass_kg = 0");
+        assert!(e.contains("parameters.rotor_mass_kg"), "{e}");
+        let e = err_of("preset = \"pump\"");
+        assert!(e.contains("unknown preset"), "{e}");
+    }
+
+    /// `--set` overrides existing keys and rejects unknown ones.
+    #[test]
+    fn sets_apply_and_reject_unknown_keys() {
+        let raw = RawStudy::minimal();
+        let r = raw
+            .with_sets(&[
+                ("model.speed_ratio".into(), "2.5".into()),
+                ("model.film_law".into(), "long-pi-film".into()),
+                ("initial.x_b".into(), "0.01".into()),
+            ])
+            .unwrap();
+        assert_eq!(r.model.speed_ratio, 2.5);
+        assert_eq!(r.model.film_law, FilmLawName::LongPiFilm);
+        assert_eq!(r.initial["x_b"], 0.01);
+        let e = raw
+            .with_sets(&[("model.speed".into(), "1".into())])
+            .unwrap_err();
+        assert!(e.to_string().contains("model.speed"));
+        let e = raw
+            .with_sets(&[("model.film_law".into(), "finite".into())])
+            .unwrap_err();
+        assert!(e.to_string().contains("unknown variant"), "{e}");
+    }
+
+    /// Sweep parameters map to the right fields; ξ_r = c_r/(2 m_r ω_n) round-trips.
+    #[test]
+    fn sweep_parameters_apply() {
+        let raw = RawStudy::minimal();
+        let s = raw
+            .with_parameter(&SweepParameter::parse("s").unwrap(), 3.0)
+            .unwrap();
+        assert_eq!(s.model.speed_ratio, 3.0);
+        let d = raw
+            .with_parameter(&SweepParameter::parse("damping_ratio").unwrap(), 0.2)
+            .unwrap()
+            .validate()
+            .unwrap();
+        let xi = d.model().unwrap().groups().xi_r;
+        assert!((xi - 0.2).abs() < 1e-14, "{xi}");
+        let u = raw
+            .with_parameter(&SweepParameter::parse("unbalance_m").unwrap(), 2e-5)
+            .unwrap();
+        assert_eq!(u.parameters.unbalance_m, 2e-5);
+        assert!(SweepParameter::parse("nonsense").is_err());
+    }
+}
