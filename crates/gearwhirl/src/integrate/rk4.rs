@@ -437,3 +437,219 @@ where
     report.x = x;
     report
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::observers::Stroboscopic;
+    use std::f64::consts::TAU;
+
+    /// x'' + 2ζx' + x = F cos(Ωt): smooth, periodically forced, with a closed-form solution.
+    struct Forced {
+        zeta: f64,
+        force: f64,
+        omega: f64,
+    }
+
+    impl Forced {
+        /// Steady-state phasor: x = A cos(Ωt − ψ).
+        fn steady(&self, t: f64) -> [f64; 2] {
+            let (w, z) = (self.omega, self.zeta);
+            let re = 1.0 - w * w;
+            let im = 2.0 * z * w;
+            let a = self.force / (re * re + im * im).sqrt();
+            let psi = im.atan2(re);
+            [a * (w * t - psi).cos(), -a * w * (w * t - psi).sin()]
+        }
+    }
+
+    impl DynamicalSystem<2> for Forced {
+        type Inputs = f64;
+        fn inputs(&self, t: f64) -> f64 {
+            (self.omega * t).cos()
+        }
+        fn rhs_with(&self, _t: f64, u: &f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+            dx[0] = x[1];
+            dx[1] = -2.0 * self.zeta * x[1] - x[0] + self.force * u;
+        }
+        fn input_period(&self) -> Option<f64> {
+            Some(TAU / self.omega)
+        }
+    }
+
+    /// Starting on the steady state, the exact solution is the steady state itself.
+    fn error_at_end(h_per_period: u32, mode: Rk4Mode) -> f64 {
+        let sys = Forced {
+            zeta: 0.05,
+            force: 1.0,
+            omega: 1.3,
+        };
+        let period = TAU / sys.omega;
+        let cfg = Rk4Config {
+            step: period / h_per_period as f64,
+            mode,
+        };
+        let n = 10 * h_per_period as u64;
+        let r = integrate_grid(&sys, 0.0, sys.steady(0.0), n, &cfg, &mut ());
+        let exact = sys.steady(r.t);
+        (r.x[0] - exact[0]).abs().max((r.x[1] - exact[1]).abs())
+    }
+
+    /// Oracle: classical RK4 is fourth order, so halving the step divides the global error by
+    /// 2⁴ = 16 on a smooth problem. Tolerance: the observed ratio within [14, 18] (the
+    /// asymptotic regime is reached from 32 steps per period on).
+    #[test]
+    fn rk4_error_falls_sixteen_fold_per_halving() {
+        const RATIO_BAND: (f64, f64) = (14.0, 18.0);
+        let plain = Rk4Mode::Plain { probe_interval: 0 };
+        let errs: Vec<f64> = [32, 64, 128, 256]
+            .iter()
+            .map(|&m| error_at_end(m, plain))
+            .collect();
+        for w in errs.windows(2) {
+            let ratio = w[0] / w[1];
+            assert!(
+                ratio > RATIO_BAND.0 && ratio < RATIO_BAND.1,
+                "ratio {ratio}, errors {errs:?}"
+            );
+        }
+    }
+
+    /// Oracle: the tabulated inputs are the same function values at the same times, so a run
+    /// with the table must agree with a run computing inputs on demand to rounding (1e-13;
+    /// the table's times are k·P/(2M) instead of t0 + n·h + h/2, a few ulps apart).
+    #[test]
+    fn tabulated_inputs_match_direct_evaluation() {
+        const ROUNDING: f64 = 1e-13;
+        struct NoTable(Forced);
+        impl DynamicalSystem<2> for NoTable {
+            type Inputs = f64;
+            fn inputs(&self, t: f64) -> f64 {
+                self.0.inputs(t)
+            }
+            fn rhs_with(&self, t: f64, u: &f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+                self.0.rhs_with(t, u, x, dx)
+            }
+        }
+        let f = Forced {
+            zeta: 0.05,
+            force: 1.0,
+            omega: 1.3,
+        };
+        let cfg = Rk4Config {
+            step: TAU / 1.3 / 100.0,
+            mode: Rk4Mode::Plain { probe_interval: 0 },
+        };
+        let a = integrate_grid(&f, 0.0, [0.3, 0.0], 5000, &cfg, &mut ());
+        assert!(a.tabulated_inputs);
+        let b = integrate_grid(&NoTable(f), 0.0, [0.3, 0.0], 5000, &cfg, &mut ());
+        assert!(!b.tabulated_inputs);
+        assert!((a.x[0] - b.x[0]).abs() < ROUNDING && (a.x[1] - b.x[1]).abs() < ROUNDING);
+    }
+
+    /// Oracle: reference-values §5, a stroboscopic section of a linear forced oscillator is a
+    /// single fixed point equal to the steady-state phasor. After 120 forcing periods of
+    /// transient (decay e^{−ζω_n·120T} ≈ 2e-13 with ζ = 0.05, ω_n = 1, T = 2π/1.3), every
+    /// section point matches the phasor to 1e-7 (the sub-stepped RK4 error bound).
+    #[test]
+    fn stroboscopic_section_of_linear_oscillator_is_the_phasor() {
+        const FIXED_POINT_TOL: f64 = 1e-7;
+        let sys = Forced {
+            zeta: 0.05,
+            force: 0.7,
+            omega: 1.3,
+        };
+        let period = TAU / sys.omega;
+        let spp = 200u64;
+        let cfg = Rk4Config {
+            step: period / spp as f64,
+            mode: Rk4Mode::default(),
+        };
+        let mut strobe = Stroboscopic::<2>::with_capacity(spp, 120 * spp, 20);
+        let r = integrate_grid(&sys, 0.0, [1.0, 0.0], 140 * spp, &cfg, &mut strobe);
+        assert!(r.status.is_ok());
+        assert_eq!(strobe.points.len(), 21);
+        let p = sys.steady(0.0);
+        for q in &strobe.points {
+            assert!(
+                (q[0] - p[0]).abs() < FIXED_POINT_TOL && (q[1] - p[1]).abs() < FIXED_POINT_TOL,
+                "{q:?} vs {p:?}"
+            );
+        }
+    }
+
+    /// A stiff linear decay x' = −λx with λh = 10 (beyond RK4's 2.785 limit):
+    /// plain RK4 blows up, the sub-stepped mode meets its tolerance and the exact answer.
+    struct Stiff {
+        lambda: f64,
+    }
+    impl DynamicalSystem<1> for Stiff {
+        type Inputs = ();
+        fn inputs(&self, _t: f64) {}
+        fn rhs_with(&self, _t: f64, _u: &(), x: &[f64; 1], dx: &mut [f64; 1]) {
+            dx[0] = -self.lambda * x[0] + 1.0;
+        }
+        fn stiffness_rate(&self, _x: &[f64; 1]) -> Option<f64> {
+            Some(self.lambda)
+        }
+    }
+
+    /// Oracle: the exact solution 1/λ + (x0 − 1/λ)e^{−λt}; sub-steps keep λh_sub ≤ 2 and the
+    /// step-doubling estimate below 1e-8, so the state matches to 1e-7 (accumulated over
+    /// 100 steps, dominated by the transient's first steps).
+    #[test]
+    fn substeps_tame_a_stiff_decay_and_plain_mode_flags_it() {
+        const SUBSTEP_TOL: f64 = 1e-8;
+        const SOLUTION_TOL: f64 = 1e-7;
+        let sys = Stiff { lambda: 1000.0 };
+        let h = 0.01;
+        let cfg = Rk4Config {
+            step: h,
+            mode: Rk4Mode::SubStepped {
+                tolerance: SUBSTEP_TOL,
+                max_substeps: 1 << 14,
+            },
+        };
+        let r = integrate_grid(&sys, 0.0, [1.0], 100, &cfg, &mut ());
+        assert!(r.status.is_ok(), "{:?}", r.status);
+        let exact = 1.0 / sys.lambda + (1.0 - 1.0 / sys.lambda) * (-sys.lambda * r.t).exp();
+        assert!(
+            (r.x[0] - exact).abs() < SOLUTION_TOL,
+            "{} vs {exact}",
+            r.x[0]
+        );
+        assert!(
+            r.max_substeps >= 5,
+            "λh = 10 needs ≥ 5 sub-steps, got {}",
+            r.max_substeps
+        );
+        assert!(r.max_stability_ratio <= 1.0);
+
+        let plain = Rk4Config {
+            step: h,
+            mode: Rk4Mode::Plain { probe_interval: 1 },
+        };
+        let p = integrate_grid(&sys, 0.0, [1.0], 10, &plain, &mut ());
+        assert!(p.max_stability_ratio > 1.0);
+        assert!(p.unreliable(SUBSTEP_TOL));
+    }
+
+    /// With a sub-step cap too small for the tolerance, the run ends with `ErrorTooLarge`.
+    #[test]
+    fn substep_cap_reports_error_too_large() {
+        let sys = Stiff { lambda: 1000.0 };
+        let cfg = Rk4Config {
+            step: 0.01,
+            mode: Rk4Mode::SubStepped {
+                tolerance: 1e-12,
+                max_substeps: 2,
+            },
+        };
+        let r = integrate_grid(&sys, 0.0, [1.0], 10, &cfg, &mut ());
+        assert!(
+            matches!(r.status, RunStatus::ErrorTooLarge { .. }),
+            "{:?}",
+            r.status
+        );
+    }
+}
