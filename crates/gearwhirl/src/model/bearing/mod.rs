@@ -1,0 +1,107 @@
+//! Fluid-film journal-bearing force laws (spec seed000 §5.1–§5.4).
+//!
+//! # Frame and sign conventions (spec §5.1), shared by every law here
+//! - Fixed bearing frame (x, y). Θ is the angle measured from +x toward +y; the journal
+//!   spins in the +Θ sense (the unit-spin laws; `short::capone_force_signed` takes a signed
+//!   speed ω).
+//! - (x, y) = (x_j − x_b, y_j − y_b), journal centre relative to the bearing centre, in units
+//!   of the radial clearance C; ε = √(x² + y²) < 1. Velocities (x′, y′) are derivatives with
+//!   respect to τ = ωt for the unit-spin laws.
+//! - Film thickness H(Θ) = h/C = 1 − x cos Θ − y sin Θ: the minimum film lies in the
+//!   direction of the displacement.
+//! - The force is the force **on the journal**, F = −∫∫ p (cos Θ, sin Θ) R dΘ dz, with the
+//!   Gümbel condition p ≥ 0 (Capone) or a fixed π film (π-film forms).
+//! - Polar forms: attitude φ = atan2(y, x), ε′ = (x x′ + y y′)/ε, φ′ = (x y′ − y x′)/ε²;
+//!   F_r is positive outward (from the bearing centre toward the journal centre), F_t is
+//!   positive in the direction of rotation; F_x = F_r cos φ − F_t sin φ,
+//!   F_y = F_r sin φ + F_t cos φ.
+//!
+//! # Units
+//! - Short bearing: F_B = μωRL³/(4C²) (`short`; the native form (b) uses 2F_B).
+//! - Long bearing: 6μR³Lω/C² (`long`); `long::long_to_short_units` = 24R²/L² converts to F_B.
+//! - Turbulence multiplies a laminar force by k/12 (`turbulence`).
+//!
+//! # Contents
+//! - [`short`]: Capone/Adiletta closed form (default, hot path), its signed-speed version,
+//!   the polar π-film short bearing, and the quadrature oracles.
+//! - [`long`]: the long π-film (half-Sommerfeld) bearing and its boundary-value oracle.
+//! - [`turbulence`]: Ng–Pan, Constantinescu and Hirs flow factors, laminar transition.
+//! - [`FilmLaw`]: selects one of the smooth laminar laws, in units of F_B.
+
+pub mod long;
+mod quadrature;
+pub mod short;
+#[cfg(test)]
+mod test_support;
+pub mod turbulence;
+
+/// Choice of smooth, laminar film force law (spec §5.2–§5.3). Default: Capone (spec §5.2,
+/// "Default: (a)").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FilmLaw {
+    /// Short bearing, cavitated film with moving boundaries: [`short::capone_force`].
+    #[default]
+    ShortCapone,
+    /// Short bearing, fixed π film: [`short::pi_film_short_force`].
+    ShortPiFilm,
+    /// Long bearing, fixed π film (half-Sommerfeld): [`long::long_pi_film_force`].
+    LongPiFilm,
+}
+
+impl FilmLaw {
+    /// Force on the journal, [f_x, f_y], in units of the short-bearing F_B = μωRL³/(4C²),
+    /// unit positive spin, (x, y) and (x′, y′) = d(x, y)/dτ in units of C (frame in the module
+    /// docs).
+    ///
+    /// `long_to_short` converts the long law's native unit 6μR³Lω/C² to F_B; pass
+    /// [`long::long_to_short_units`]`(R/L)` = 24R²/L². The short laws ignore it.
+    #[inline]
+    pub fn force_unit_spin(
+        &self,
+        x: f64,
+        y: f64,
+        xd: f64,
+        yd: f64,
+        long_to_short: f64,
+    ) -> [f64; 2] {
+        match self {
+            FilmLaw::ShortCapone => short::capone_force(x, y, xd, yd),
+            FilmLaw::ShortPiFilm => short::pi_film_short_force(x, y, xd, yd),
+            FilmLaw::LongPiFilm => {
+                let f = long::long_pi_film_force(x, y, xd, yd);
+                [f[0] * long_to_short, f[1] * long_to_short]
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::{random_state, SplitMix64};
+    use super::*;
+
+    /// Oracle: each variant dispatches to its law (bit-for-bit equality; the long law scaled
+    /// by the conversion factor, one multiplication), and the default is Capone.
+    #[test]
+    fn film_law_dispatch() {
+        assert_eq!(FilmLaw::default(), FilmLaw::ShortCapone);
+        let k = long::long_to_short_units(0.5);
+        let mut rng = SplitMix64::new(0xF11A_0001);
+        for _ in 0..200 {
+            let [x, y, xd, yd] = random_state(&mut rng);
+            assert_eq!(
+                FilmLaw::ShortCapone.force_unit_spin(x, y, xd, yd, k),
+                short::capone_force(x, y, xd, yd)
+            );
+            assert_eq!(
+                FilmLaw::ShortPiFilm.force_unit_spin(x, y, xd, yd, k),
+                short::pi_film_short_force(x, y, xd, yd)
+            );
+            let l = long::long_pi_film_force(x, y, xd, yd);
+            assert_eq!(
+                FilmLaw::LongPiFilm.force_unit_spin(x, y, xd, yd, k),
+                [l[0] * k, l[1] * k]
+            );
+        }
+    }
+}

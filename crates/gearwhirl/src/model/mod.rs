@@ -1,0 +1,3 @@
+//! Physical models: fluid-film bearing force laws ([`bearing`]).
+
+pub mod bearing;
