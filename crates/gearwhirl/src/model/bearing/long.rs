@@ -202,6 +202,24 @@ mod tests {
         eprintln!("long_pi_film vs BVP quadrature: max rel err {worst:.3e}");
     }
 
+    /// Beyond the brief's range: ε ∈ [0.9, 0.99]. Oracle: [`long_bearing_quadrature`] with
+    /// 256 panels (the 1/H³ peak narrows to ~0.14 rad). Tolerance [`QUADRATURE_REL_TOL`].
+    #[test]
+    fn long_pi_film_matches_quadrature_at_high_eccentricity() {
+        let mut rng = SplitMix64::new(0x1096_0003);
+        let mut worst: f64 = 0.0;
+        for _ in 0..50 {
+            let eps = rng.uniform(0.9, 0.99);
+            let (eps_dot, phi_dot) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+            let q = long_bearing_quadrature(eps, eps_dot, phi_dot, 256);
+            let f = long_pi_film_polar(eps, eps_dot, phi_dot);
+            let e = rel_err([f.0, f.1], [q.0, q.1], FORCE_FLOOR);
+            worst = worst.max(e);
+            assert!(e < QUADRATURE_REL_TOL, "ε={eps}: {f:?} vs {q:?} ({e:e})");
+        }
+        eprintln!("long_pi_film at 0.9 ≤ ε ≤ 0.99 vs quadrature: max rel err {worst:.3e}");
+    }
+
     /// Static limit (ε′ = φ′ = 0). Oracles: (1) the classical half-Sommerfeld pressure
     /// P = ε(2 + ε cos θ) sin θ/((2+ε²)(1+ε cos θ)²) integrated on (0, π) by Gauss–Legendre
     /// (independent of the boundary-value oracle); (2) the textbook load

@@ -414,6 +414,40 @@ mod tests {
         eprintln!("capone_force vs quadrature: max rel err {worst:.3e}");
     }
 
+    /// Beyond the brief's range: ε ∈ [0.9, 0.99], where the film peak narrows to ~0.14 rad and
+    /// the rotor dynamics approach film rupture. Oracle: [`short_bearing_quadrature`] with
+    /// 512 intervals (panels ≤ 0.013 rad), random velocities and ω ∈ {1, −1}, for the unit and
+    /// signed Capone laws and the π-film form. Tolerance [`QUADRATURE_REL_TOL`].
+    #[test]
+    fn closed_forms_match_quadrature_at_high_eccentricity() {
+        let mut rng = SplitMix64::new(0x5107_000B);
+        let mut worst: f64 = 0.0;
+        for i in 0..N_STATES / 2 {
+            let eps = rng.uniform(0.9, 0.99);
+            let a = rng.uniform(-PI, PI);
+            let s = [
+                eps * a.cos(),
+                eps * a.sin(),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            ];
+            let omega = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let f = capone_force_signed(s[0], s[1], s[2], s[3], omega);
+            let q = short_bearing_quadrature(s[0], s[1], s[2], s[3], omega, 512);
+            let e = rel_err(f, q, FORCE_FLOOR);
+            let p = pi_film_short_force(s[0], s[1], s[2], s[3]);
+            let pq = pi_film_short_quadrature(s[0], s[1], s[2], s[3], 512);
+            let ep = rel_err(p, pq, FORCE_FLOOR);
+            worst = worst.max(e).max(ep);
+            assert!(
+                e < QUADRATURE_REL_TOL,
+                "ω={omega} {s:?}: {f:?} vs {q:?} ({e:e})"
+            );
+            assert!(ep < QUADRATURE_REL_TOL, "{s:?}: {p:?} vs {pq:?} ({ep:e})");
+        }
+        eprintln!("short laws at 0.9 ≤ ε ≤ 0.99 vs quadrature: max rel err {worst:.3e}");
+    }
+
     /// Oracle: [`short_bearing_quadrature`] with the same ω, for ω = +1, −1 (both rotation
     /// senses), ω = 0 (pure squeeze) and random ω ∈ [−3, 3], at random states. Tolerance
     /// [`QUADRATURE_REL_TOL`] relative to |f| + [`FORCE_FLOOR`].
