@@ -8,6 +8,6 @@
 //! ([`system::DynamicalSystem`]), a *method* says how it is advanced ([`integrate`]), and a
 //! *result* says what came out (in [`analysis`]).
 
+pub mod system;
 pub mod integrate;
 pub mod model;
-pub mod system;
