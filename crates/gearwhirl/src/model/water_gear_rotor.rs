@@ -13,6 +13,7 @@
 //! The dimensionless equations are written out in `docs/theory.md` exactly as implemented here;
 //! every group is recomputed from the dimensional parameters at each speed ratio `s`.
 
+use super::bearing::long::long_to_short_units;
 use super::bearing::turbulence::{Turbulence, TurbulenceModel};
 use super::bearing::FilmLaw;
 use crate::error::{require_non_negative, require_positive, InputError};
@@ -454,17 +455,11 @@ impl Groups {
         let two = 2.0 * m_r * wn;
         let m_e = p.equivalent_mesh_mass_kg();
         let re = p.density_kg_per_m3 * w * p.bearing_radius_m * c / p.viscosity_pa_s;
-        let long = matches!(o.film_law, FilmLaw::LongPiFilm);
-        let laminar = o
-            .turbulence
-            .laminar_below_transition
-            .is_some_and(|rc| re < rc);
-        let tf = if laminar {
-            1.0
-        } else if long {
-            o.turbulence.model.long_factor(re)
+        // Short bearings scale with k_z/12, long ones with k_x/12 (spec §5.4).
+        let tf = if matches!(o.film_law, FilmLaw::LongPiFilm) {
+            o.turbulence.long_factor(re)
         } else {
-            o.turbulence.model.short_factor(re)
+            o.turbulence.short_factor(re)
         };
         Groups {
             speed_ratio: s,
@@ -493,7 +488,7 @@ impl Groups {
             quadratic_damping: p.housing_quadratic_damping_ns2_per_m2 * c / p.housing_mass_kg,
             reynolds: re,
             turbulence_factor: tf,
-            long_to_short: 24.0 * p.bearing_radius_m.powi(2) / p.bearing_length_m.powi(2),
+            long_to_short: long_to_short_units(p.bearing_radius_m / p.bearing_length_m),
             teeth: p.pinion_teeth,
             mesh_variation: p.mesh_stiffness_variation,
         }
