@@ -767,3 +767,317 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::response::{run_response, ResponseSettings};
+    use crate::model::bearing::short::capone_force;
+
+    /// SplitMix64: a deterministic generator for random test states.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+    }
+
+    /// The dimensional equations of spec §3 in SI units, written independently of the model
+    /// (film force F = F_B·T·f with F_B = μωRL³/(4C²)). Returns the accelerations [m/s²] and
+    /// q̈ for positions `xs` [m] and velocities `vs` [m/s] at time `t` [s].
+    fn dimensional_accelerations(
+        p: &Parameters,
+        s: f64,
+        t: f64,
+        xs: &[f64; 9],
+        vs: &[f64; 9],
+    ) -> [f64; 9] {
+        let k = p.shaft_stiffness_n_per_m;
+        let wn = (k / p.rotor_mass_kg).sqrt();
+        let w = s * wn;
+        let c = p.radial_clearance_m;
+        let m_e = p.equivalent_mesh_mass_kg();
+        let c_m = 2.0 * p.mesh_damping_ratio * (p.mesh_stiffness_n_per_m * m_e).sqrt();
+        let [xb, yb, xj, yj, xr, yr, xg, yg, q] = *xs;
+        let [vxb, vyb, vxj, vyj, vxr, vyr, vxg, vyg, vq] = *vs;
+        let re = p.density_kg_per_m3 * w * p.bearing_radius_m * c / p.viscosity_pa_s;
+        let t_factor = (12.0 + 0.0043 * re.powf(0.96)) / 12.0; // Ng–Pan k_z/12
+        let f_b =
+            p.viscosity_pa_s * w * p.bearing_radius_m * p.bearing_length_m.powi(3) / (4.0 * c * c);
+        let f = capone_force(
+            (xj - xb) / c,
+            (yj - yb) / c,
+            (vxj - vxb) / (c * w),
+            (vyj - vyb) / (c * w),
+        );
+        let (fx, fy) = (f_b * t_factor * f[0], f_b * t_factor * f[1]);
+        let z = p.pinion_teeth;
+        let km = p.mesh_stiffness_n_per_m * (1.0 + p.mesh_stiffness_variation * (z * w * t).cos());
+        let e = p.transmission_error_m * (z * w * t).sin();
+        let ed = p.transmission_error_m * z * w * (z * w * t).cos();
+        let delta = xr - xg + q - e; // n = (1, 0)
+        let delta_d = vxr - vxg + vq - ed;
+        let b = p.half_backlash_m;
+        let fb = if delta > b {
+            delta - b
+        } else if delta < -b {
+            delta + b
+        } else {
+            0.0
+        };
+        let fm = km * fb + c_m * delta_d;
+        let g = p.gravity_m_per_s2;
+        let (mb, mj, mr, mg) = (
+            p.housing_mass_kg,
+            p.journal_mass_kg,
+            p.rotor_mass_kg,
+            p.gear_mass_kg,
+        );
+        let (ks1, ks2) = (
+            p.suspension_stiffness_n_per_m,
+            p.suspension_cubic_stiffness_n_per_m3,
+        );
+        let rho = p.unbalance_m;
+        [
+            (-p.housing_damping_ns_per_m * vxb - ks1 * xb - ks2 * xb.powi(3) - fx) / mb,
+            (-p.housing_damping_ns_per_m * vyb - ks1 * yb - ks2 * yb.powi(3) - fy) / mb - g,
+            (-p.journal_damping_ns_per_m * vxj - k / 2.0 * (xj - xr) + fx) / mj,
+            (-p.journal_damping_ns_per_m * vyj - k / 2.0 * (yj - yr) + fy) / mj - g,
+            (-p.rotor_damping_ns_per_m * vxr - k * (xr - xj) + mr * rho * w * w * (w * t).cos()
+                - fm)
+                / mr,
+            (-p.rotor_damping_ns_per_m * vyr - k * (yr - yj) + mr * rho * w * w * (w * t).sin())
+                / mr
+                - g,
+            (-p.gear_support_damping_ns_per_m * vxg - p.gear_support_stiffness_n_per_m * xg + fm)
+                / mg,
+            (-p.gear_support_damping_ns_per_m * vyg - p.gear_support_stiffness_n_per_m * yg) / mg
+                - g,
+            (p.preload_n - fm) / m_e,
+        ]
+    }
+
+    /// Oracle: spec §4 [DER] — the dimensionless right-hand side must reproduce the
+    /// dimensional one of §3, x″ = Ẍ/(Cω²), at random states, times and speed ratios.
+    /// Tolerance 1e-10 relative to the largest acceleration term: the two forms differ only
+    /// by the order of floating-point operations (and the phase reduction mod 2π).
+    #[test]
+    fn dimensionless_rhs_reproduces_dimensional_equations() {
+        const REL_TOL: f64 = 1e-10;
+        let p = Parameters::default();
+        let mut rng = Rng(7);
+        for _ in 0..200 {
+            let s = rng.range(0.1, 6.1);
+            let m = WaterGearRotor::new(&p, &Options::default(), s).unwrap();
+            let w = m.groups().spin_rad_s;
+            let c = p.radial_clearance_m;
+            let tau = rng.range(0.0, 50.0);
+            let mut z = [0.0; STATES];
+            for v in z.iter_mut() {
+                *v = rng.range(-0.6, 0.6);
+            }
+            // Keep the journal inside the clearance.
+            z[index::X_J] = z[index::X_B] + rng.range(-0.6, 0.6);
+            z[index::Y_J] = z[index::Y_B] + rng.range(-0.6, 0.6);
+            let mut dz = [0.0; STATES];
+            m.rhs(tau, &z, &mut dz);
+            let xs: [f64; 9] = std::array::from_fn(|i| z[i] * c);
+            let vs: [f64; 9] = std::array::from_fn(|i| z[i + VELOCITY_OFFSET] * c * w);
+            let acc = dimensional_accelerations(&p, s, tau / w, &xs, &vs);
+            let scale = acc.iter().fold(0.0f64, |a, v| a.max(v.abs())) / (c * w * w);
+            for i in 0..9 {
+                let expected = acc[i] / (c * w * w);
+                let got = dz[i + VELOCITY_OFFSET];
+                assert!(
+                    (got - expected).abs() <= REL_TOL * scale.max(1.0),
+                    "s={s} i={i}: {got} vs {expected}"
+                );
+                assert_eq!(dz[i], z[i + VELOCITY_OFFSET]);
+            }
+        }
+    }
+
+    /// Oracle: the plain C yardstick `shared/bench/seed000_c/seed000.c` (tuned mode, the same
+    /// equations, RK4 at Δτ = π/300 without sub-steps, 900 revolutions). At s = 0.5 and 1.0
+    /// the response is period-1; its printed x_b at revolutions 801 and 900, and x_g, x_r,
+    /// y_b at 900 for s = 0.5. Tolerance 1e-12: the implementations differ in floating-point
+    /// grouping only; they agreed to 2.2e-14 when this test was written.
+    #[test]
+    fn matches_the_c_yardstick_at_period_one_points() {
+        const C_AGREEMENT: f64 = 1e-12;
+        let cases: [(f64, [f64; 2]); 2] = [
+            (0.5, [-1.05022507996097497e-01, -1.05022507996097483e-01]),
+            (1.0, [-1.02024452283192096e-01, -1.02024452283192207e-01]),
+        ];
+        for (s, [xb801, xb900]) in cases {
+            let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), s).unwrap();
+            let st = ResponseSettings {
+                mode: crate::integrate::rk4::Rk4Mode::Plain { probe_interval: 0 },
+                transient_revolutions: 800,
+                recorded_revolutions: 100,
+                ..Default::default()
+            };
+            let r = run_response(&m, m.default_initial_state(), &st);
+            assert!(r.report.status.is_ok());
+            let first = r.section.points.first().unwrap();
+            let last = r.section.points.last().unwrap();
+            assert!(
+                (first[index::X_B] - xb801).abs() < C_AGREEMENT,
+                "s={s}: {}",
+                first[0]
+            );
+            assert!(
+                (last[index::X_B] - xb900).abs() < C_AGREEMENT,
+                "s={s}: {}",
+                last[0]
+            );
+            if s == 0.5 {
+                assert!((last[index::X_G] - 1.07112905997139657e-01).abs() < C_AGREEMENT);
+                assert!((last[index::X_R] - -4.29752294022371140e-01).abs() < C_AGREEMENT);
+                assert!((last[index::Y_B] - -1.05480287274285822e-01).abs() < C_AGREEMENT);
+            }
+        }
+    }
+
+    /// Oracle: spec §7.2 — at low s the squeeze-film rate exceeds RK4's stability limit at
+    /// Δτ = π/300. (a) Plain RK4 must report that (stability ratio > 1, so `unreliable`).
+    /// (b) The sub-stepped result must not change when the sub-step count is doubled:
+    /// tightening the tolerance 16-fold (which doubles the sub-steps, since the error falls
+    /// ~16× per halving) moves the section point by less than 1e-4 C. (c) The plain result
+    /// is a different orbit (it differs from the converged one by more than 0.05 C).
+    #[test]
+    fn low_speed_needs_substeps_and_plain_rk4_is_flagged() {
+        const CONVERGED: f64 = 1e-4;
+        const WRONG_ORBIT: f64 = 0.05;
+        let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), 0.1).unwrap();
+        let base = ResponseSettings {
+            transient_revolutions: 300,
+            recorded_revolutions: 2,
+            ..Default::default()
+        };
+        let plain = run_response(
+            &m,
+            m.default_initial_state(),
+            &ResponseSettings {
+                mode: crate::integrate::rk4::Rk4Mode::Plain { probe_interval: 8 },
+                ..base
+            },
+        );
+        assert!(
+            plain.report.max_stability_ratio > 1.0,
+            "{}",
+            plain.report.max_stability_ratio
+        );
+        assert!(plain.report.unreliable(1e-6));
+        let run = |tol: f64| {
+            run_response(
+                &m,
+                m.default_initial_state(),
+                &ResponseSettings {
+                    mode: crate::integrate::rk4::Rk4Mode::SubStepped {
+                        tolerance: tol,
+                        max_substeps: 1 << 12,
+                    },
+                    ..base
+                },
+            )
+        };
+        let a = run(1.6e-5);
+        let b = run(1e-6);
+        assert!(
+            b.report.max_substeps > a.report.max_substeps,
+            "tightening the tolerance must raise the sub-step count: {} vs {}",
+            a.report.max_substeps,
+            b.report.max_substeps
+        );
+        let pa = a.section.points.last().unwrap();
+        let pb = b.section.points.last().unwrap();
+        let pp = plain.section.points.last().unwrap();
+        for i in 0..9 {
+            assert!(
+                (pa[i] - pb[i]).abs() < CONVERGED,
+                "state {i}: {} vs {}",
+                pa[i],
+                pb[i]
+            );
+        }
+        let d = (0..9).map(|i| (pp[i] - pb[i]).abs()).fold(0.0, f64::max);
+        assert!(
+            d > WRONG_ORBIT,
+            "plain RK4 at s = 0.1 unexpectedly close: {d}"
+        );
+    }
+
+    /// Variant V1 freezes q at the static wind-up: q′ stays 0 and q stays q₀.
+    #[test]
+    fn frozen_torsion_keeps_q_at_static_wind_up() {
+        let o = Options {
+            torsion: Torsion::Frozen,
+            ..Options::default()
+        };
+        let m = WaterGearRotor::new(&Parameters::default(), &o, 1.0).unwrap();
+        let x0 = m.default_initial_state();
+        assert_eq!(x0[index::Q], m.frozen_wind_up());
+        // β + f̂0/κ_m = 0.5 + 0.2/4 = 0.55 for the §11 set.
+        assert!((m.frozen_wind_up() - 0.55).abs() < 1e-12);
+        let r = run_response(
+            &m,
+            x0,
+            &ResponseSettings {
+                transient_revolutions: 5,
+                recorded_revolutions: 1,
+                ..Default::default()
+            },
+        );
+        assert_eq!(r.report.x[index::Q], m.frozen_wind_up());
+        assert_eq!(r.report.x[index::Q + VELOCITY_OFFSET], 0.0);
+    }
+
+    /// The divergence guard stops a run whose film closes, with the eccentricity reported.
+    #[test]
+    fn film_rupture_is_reported() {
+        let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), 1.0).unwrap();
+        let mut z = m.default_initial_state();
+        z[index::X_J] = 0.99995;
+        z[index::Y_J] = 0.0;
+        z[index::Y_B] = 0.0;
+        assert!(matches!(
+            m.check_state(&z),
+            Err(StateFault::FilmRupture { .. })
+        ));
+    }
+
+    /// With integer z_p the forcing is 2π-periodic (stroboscopic section valid); otherwise not.
+    #[test]
+    fn stroboscopic_only_for_integer_teeth() {
+        let mut p = Parameters::default();
+        assert!(WaterGearRotor::new(&p, &Options::default(), 1.0)
+            .unwrap()
+            .is_stroboscopic());
+        p.pinion_teeth = 20.5;
+        let m = WaterGearRotor::new(&p, &Options::default(), 1.0).unwrap();
+        assert!(!m.is_stroboscopic());
+        assert_eq!(m.input_period(), None);
+    }
+
+    /// Rectangular mesh stiffness: two levels k_m0(1 ± ε_m), the high one for the first
+    /// (ε_α − 1) of each mesh period.
+    #[test]
+    fn rectangular_mesh_stiffness_levels() {
+        let o = Options {
+            mesh_stiffness: MeshStiffness::Rectangular { contact_ratio: 1.6 },
+            ..Options::default()
+        };
+        let m = WaterGearRotor::new(&Parameters::default(), &o, 1.0).unwrap();
+        let mesh_period = TAU / 20.0;
+        assert!((m.inputs(0.1 * mesh_period).mesh_factor - 1.2).abs() < 1e-15);
+        assert!((m.inputs(0.9 * mesh_period).mesh_factor - 0.8).abs() < 1e-15);
+    }
+}
