@@ -408,3 +408,184 @@ pub fn linspace(from: f64, to: f64, steps: usize) -> Vec<f64> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::water_gear_rotor::{Options, Parameters, WaterGearRotor, STATES};
+
+    fn build(s: f64) -> Result<(WaterGearRotor, [f64; STATES]), String> {
+        let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), s)
+            .map_err(|e| e.to_string())?;
+        let x0 = m.default_initial_state();
+        Ok((m, x0))
+    }
+
+    fn settings() -> ResponseSettings {
+        ResponseSettings {
+            transient_revolutions: 20,
+            recorded_revolutions: 4,
+            ..Default::default()
+        }
+    }
+
+    fn sweep(
+        continuation: Continuation,
+        parallel: bool,
+        store: Option<&dyn PointStore>,
+    ) -> BifurcationDiagram {
+        let values = linspace(0.3, 2.5, 8);
+        let opts = SweepOptions {
+            continuation,
+            store,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel,
+        };
+        run_sweep("s", &values, build, &settings(), &opts)
+    }
+
+    fn same(a: &BifurcationDiagram, b: &BifurcationDiagram) -> bool {
+        a.points.len() == b.points.len()
+            && a.points
+                .iter()
+                .zip(&b.points)
+                .all(|(p, q)| p.same_result(q))
+    }
+
+    /// Parallel fresh-start and parallel two-branch sweeps are identical bit for bit to serial
+    /// runs (collected by index, each point deterministic).
+    #[test]
+    fn parallel_sweeps_equal_serial_bit_for_bit() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        for c in [Continuation::None, Continuation::Both] {
+            let serial = sweep(c, false, None);
+            let parallel = pool.install(|| sweep(c, true, None));
+            assert!(same(&serial, &parallel), "{c:?}");
+            assert_eq!(serial.failures(), 0);
+        }
+    }
+
+    /// Continuation: the forward branch's point k starts from point k−1's final state, so its
+    /// first point equals the fresh run and the others generally differ; the backward branch
+    /// visits values in decreasing order. Both branches hold every value.
+    #[test]
+    fn continuation_branches_chain_final_states() {
+        let fresh = sweep(Continuation::None, true, None);
+        let both = sweep(Continuation::Both, true, None);
+        let fwd: Vec<_> = both.branch(Branch::Forward).collect();
+        let bwd: Vec<_> = both.branch(Branch::Backward).collect();
+        assert_eq!(fwd.len(), 8);
+        assert_eq!(bwd.len(), 8);
+        // First forward point = fresh first point (same start state).
+        assert_eq!(fwd[0].section, fresh.points[0].section);
+        // Last backward point (largest value, visited first) = fresh last point.
+        assert_eq!(bwd[7].section, fresh.points[7].section);
+        // Chaining: re-running forward point 3 from point 2's final state reproduces it.
+        let mut x = [0.0; STATES];
+        x.copy_from_slice(&fwd[2].final_state);
+        let again = run_point(
+            &build,
+            3,
+            fwd[3].value,
+            Branch::Forward,
+            Some(x),
+            &settings(),
+            1e-6,
+        );
+        assert!(again.same_result(fwd[3]));
+    }
+
+    /// Resume: a sweep whose saved points are partly missing (as after a kill) recomputes only
+    /// the missing ones and gives the same result as an uninterrupted run.
+    #[test]
+    fn resumed_sweep_equals_uninterrupted_sweep() {
+        for c in [Continuation::None, Continuation::Forward] {
+            let dir =
+                std::env::temp_dir().join(format!("gearwhirl-resume-{}-{c:?}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&dir);
+            let store = DirectoryStore::new(&dir);
+            let full = sweep(c, true, Some(&store));
+            let branch = if c == Continuation::None {
+                Branch::Fresh
+            } else {
+                Branch::Forward
+            };
+            // "Kill": remove the files of points 2, 5, 6, 7, and corrupt nothing else.
+            for i in [2usize, 5, 6, 7] {
+                std::fs::remove_file(store.path(branch, i)).unwrap();
+            }
+            let counting = CountingStore {
+                inner: &store,
+                saves: std::sync::atomic::AtomicUsize::new(0),
+            };
+            let values = linspace(0.3, 2.5, 8);
+            let opts = SweepOptions {
+                continuation: c,
+                store: Some(&counting),
+                progress: &|_| {},
+                reliability_tolerance: 1e-6,
+                parallel: true,
+            };
+            let resumed = run_sweep("s", &values, build, &settings(), &opts);
+            assert!(same(&full, &resumed), "{c:?}");
+            assert_eq!(
+                counting.saves.load(std::sync::atomic::Ordering::Relaxed),
+                4,
+                "only the 4 missing points are recomputed"
+            );
+            for i in 0..8 {
+                assert!(store.load(branch, i).is_some());
+            }
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
+    }
+
+    /// Counts the points saved (i.e. computed) through it.
+    struct CountingStore<'a> {
+        inner: &'a DirectoryStore,
+        saves: std::sync::atomic::AtomicUsize,
+    }
+
+    impl PointStore for CountingStore<'_> {
+        fn load(&self, branch: Branch, index: usize) -> Option<SweepPoint> {
+            self.inner.load(branch, index)
+        }
+        fn save(&self, point: &SweepPoint) -> std::io::Result<()> {
+            self.saves
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            self.inner.save(point)
+        }
+    }
+
+    /// An invalid value becomes an `invalid_input` point; the sweep goes on.
+    #[test]
+    fn invalid_point_does_not_abort_the_sweep() {
+        let values = [-1.0, 1.0];
+        let opts = SweepOptions {
+            continuation: Continuation::None,
+            store: None,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: false,
+        };
+        let d = run_sweep("s", &values, build, &settings(), &opts);
+        assert_eq!(d.points[0].status.label, "invalid_input");
+        assert!(d.points[0].status.detail.contains("speed_ratio"));
+        assert!(d.points[1].status.is_ok());
+        assert_eq!(d.failures(), 1);
+    }
+
+    /// linspace includes both ends exactly.
+    #[test]
+    fn linspace_ends_exact() {
+        let v = linspace(0.1, 6.1, 601);
+        assert_eq!(v.len(), 601);
+        assert_eq!(v[0], 0.1);
+        assert_eq!(v[600], 6.1);
+        assert!((v[300] - 3.1).abs() < 1e-14);
+    }
+}
