@@ -122,6 +122,20 @@ pub struct Parameters {
     pub density_kg_per_m3: f64,
     /// Gravitational acceleration g [m/s²].
     pub gravity_m_per_s2: f64,
+    /// Variant V2: mass of the separate pinion body m_p [kg].
+    pub pinion_mass_kg: f64,
+    /// Variant V2: lateral stiffness of the joint between rotor disc and pinion k_p [N/m].
+    pub pinion_joint_stiffness_n_per_m: f64,
+    /// Variant V2: damping of the disc–pinion joint c_p [N·s/m].
+    pub pinion_joint_damping_ns_per_m: f64,
+    /// Variant V3: mass of the second bearing housing [kg].
+    pub housing2_mass_kg: f64,
+    /// Variant V3: linear suspension stiffness of the second housing [N/m].
+    pub suspension2_stiffness_n_per_m: f64,
+    /// Variant V3: cubic suspension stiffness of the second housing [N/m³].
+    pub suspension2_cubic_stiffness_n_per_m3: f64,
+    /// Variant V3: suspension damping of the second housing [N·s/m].
+    pub housing2_damping_ns_per_m: f64,
 }
 
 impl Default for Parameters {
@@ -159,6 +173,16 @@ impl Default for Parameters {
             viscosity_pa_s: 1.0e-3,
             density_kg_per_m3: 998.0,
             gravity_m_per_s2: 9.81,
+            // V2 [REC]: the pinion of the rotor benchmark (m_p = 4 kg, spec §11 note) on a
+            // joint ten times stiffer than the shaft, damped like the journal.
+            pinion_mass_kg: 4.0,
+            pinion_joint_stiffness_n_per_m: 2.5e8,
+            pinion_joint_damping_ns_per_m: 1050.0,
+            // V3 [REC]: the second housing equal to the first by default.
+            housing2_mass_kg: 5.0,
+            suspension2_stiffness_n_per_m: 2.5e7,
+            suspension2_cubic_stiffness_n_per_m3: 2.5e14,
+            housing2_damping_ns_per_m: 2000.0,
         }
     }
 }
@@ -188,6 +212,16 @@ impl Parameters {
             ("radial_clearance_m", self.radial_clearance_m),
             ("viscosity_pa_s", self.viscosity_pa_s),
             ("density_kg_per_m3", self.density_kg_per_m3),
+            ("pinion_mass_kg", self.pinion_mass_kg),
+            (
+                "pinion_joint_stiffness_n_per_m",
+                self.pinion_joint_stiffness_n_per_m,
+            ),
+            ("housing2_mass_kg", self.housing2_mass_kg),
+            (
+                "suspension2_stiffness_n_per_m",
+                self.suspension2_stiffness_n_per_m,
+            ),
         ];
         for (n, v) in positive {
             require_positive(&f(n), v)?;
@@ -218,6 +252,15 @@ impl Parameters {
             ("preload_n", self.preload_n),
             ("unbalance_m", self.unbalance_m),
             ("gravity_m_per_s2", self.gravity_m_per_s2),
+            (
+                "pinion_joint_damping_ns_per_m",
+                self.pinion_joint_damping_ns_per_m,
+            ),
+            (
+                "suspension2_cubic_stiffness_n_per_m3",
+                self.suspension2_cubic_stiffness_n_per_m3,
+            ),
+            ("housing2_damping_ns_per_m", self.housing2_damping_ns_per_m),
         ];
         for (n, v) in non_negative {
             require_non_negative(&f(n), v)?;
