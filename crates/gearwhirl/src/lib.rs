@@ -8,5 +8,8 @@
 //! ([`system::DynamicalSystem`]), a *method* says how it is advanced ([`integrate`]), and a
 //! *result* says what came out (in [`analysis`]).
 
-pub mod system;
+/// The *result* role: analyses of trajectories, sections and signals (spectra so far).
+pub mod analysis;
 pub mod integrate;
+pub mod reference;
+pub mod system;

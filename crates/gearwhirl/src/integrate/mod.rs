@@ -7,6 +7,8 @@
 //! - [`observers`]: recorders, stroboscopic samplers, section detectors, divergence guards,
 //!   passed to the integration loop rather than built into a model.
 
+pub mod dopri;
+pub mod events;
 pub mod observers;
 
 use crate::system::StateFault;
