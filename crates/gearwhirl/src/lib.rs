@@ -14,4 +14,5 @@ pub mod error;
 pub mod integrate;
 pub mod io;
 pub mod model;
+pub mod reference;
 pub mod system;

@@ -1,3 +1,4 @@
 //! The *result* role: analyses of trajectories and of families of trajectories.
 pub mod bifurcation;
 pub mod response;
+pub mod spectrum;
