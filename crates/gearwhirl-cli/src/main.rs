@@ -1,1 +1,142 @@
-fn main() {}
+//! `gearwhirl`: the command-line program. Argument parsing and glue only; the physics,
+//! numerics and analyses live in the `gearwhirl` library and the figures in `gearwhirl-plot`.
+//!
+//! Exit codes: 0 success, 2 bad input (the field is named), 1 a failure of the computation.
+
+mod commands;
+mod figures;
+mod output;
+mod progress;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Nonlinear dynamics of geared rotor–journal-bearing systems.
+#[derive(Parser, Debug)]
+#[command(name = "gearwhirl", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Where the study comes from, and overrides.
+#[derive(Args, Debug, Clone)]
+pub struct StudyArgs {
+    /// Study file (TOML). Without it, `--preset` (default `water-gear-rotor`) is used.
+    pub study: Option<PathBuf>,
+    /// Preset to start from when no study file is given.
+    #[arg(long)]
+    pub preset: Option<String>,
+    /// Override a study key, e.g. `--set model.speed_ratio=0.5` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Output folder for data, figures and manifest.json.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON summary object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Worker threads for parallel work (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Continuation choices on the command line.
+#[derive(ValueEnum, Debug, Clone, Copy)]
+pub enum ContinuationArg {
+    /// Fresh start at every point (parallel).
+    None,
+    /// Continue from the previous point, increasing values.
+    Forward,
+    /// Continue from the previous point, decreasing values.
+    Backward,
+    /// Both branches (reveals hysteresis).
+    Both,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrate one operating point: section, time series, spectra, orbits.
+    Simulate {
+        #[command(flatten)]
+        study: StudyArgs,
+    },
+    /// Bifurcation diagram over one parameter.
+    Bifurcation {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Swept parameter: `s`, `xi_r` (damping_ratio), `xi_b`, `xi_j`, `xi_g`, a [parameters] key or a dotted path.
+        #[arg(long)]
+        param: String,
+        /// First value.
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Number of values.
+        #[arg(long)]
+        steps: usize,
+        /// Initial state of each point.
+        #[arg(long, value_enum, default_value = "none")]
+        continuation: ContinuationArg,
+        /// Finish an interrupted sweep: reuse the points already saved in the output folder.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Run every analysis a study file lists.
+    Run {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Finish an interrupted run: reuse sweep points already saved in the output folder.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// List every study-file key with its default value.
+    Keys,
+}
+
+/// A CLI failure: bad input (exit 2) or a failed computation (exit 1).
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input, with the message naming the field.
+    Input(String),
+    /// The computation failed (diverged, could not write, ...).
+    Compute(String),
+}
+
+impl From<gearwhirl::error::InputError> for Failure {
+    fn from(e: gearwhirl::error::InputError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate { study } => commands::simulate(&study),
+        Command::Bifurcation {
+            study,
+            param,
+            from,
+            to,
+            steps,
+            continuation,
+            resume,
+        } => commands::bifurcation(&study, &param, from, to, steps, continuation, resume),
+        Command::Run { study, resume } => commands::run(&study, resume),
+        Command::Keys => commands::keys(),
+    };
+    match result {
+        Ok(code) => code,
+        Err(Failure::Input(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Compute(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}

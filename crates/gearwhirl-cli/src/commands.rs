@@ -1,0 +1,488 @@
+//! The subcommands.
+
+use crate::output::OutDir;
+use crate::{figures, progress, ContinuationArg, Failure, StudyArgs};
+use gearwhirl::analysis::bifurcation::{
+    run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore, SweepOptions, SweepPoint,
+};
+use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
+use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
+use gearwhirl::model::water_gear_rotor::{WaterGearRotor, STATES, STATE_NAMES};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The six signals of the `poincare` JSON object.
+const POINCARE_SIGNALS: [(&str, usize); 6] =
+    [("x_b", 0), ("y_b", 1), ("x_g", 6), ("y_g", 7), ("x_r", 4), ("y_r", 5)];
+
+/// Loads the study from a file or a preset and applies `--set`s.
+fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
+    let mut sets = Vec::new();
+    for s in &args.sets {
+        let Some((k, v)) = s.split_once('=') else {
+            return Err(Failure::Input(format!("--set `{s}`: expected KEY=VALUE")));
+        };
+        sets.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    let raw = match (&args.study, &args.preset) {
+        (Some(_), Some(_)) => {
+            return Err(Failure::Input("give either a study file or --preset, not both".into()))
+        }
+        (Some(path), None) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::Input(format!("cannot read study file {}: {e}", path.display())))?;
+            RawStudy::from_toml(&text, &path.display().to_string())?
+        }
+        (None, preset) => {
+            let name = preset.as_deref().unwrap_or(PRESETS[0]);
+            if !PRESETS.contains(&name) {
+                return Err(Failure::Input(format!(
+                    "--preset `{name}` is unknown; known presets: {}",
+                    PRESETS.join(", ")
+                )));
+            }
+            let mut r = RawStudy::minimal();
+            r.preset = name.to_string();
+            r
+        }
+    };
+    let raw = raw.with_sets(&sets)?;
+    let study = raw.validate()?;
+    let text = toml::to_string(&study.raw).map_err(|e| Failure::Compute(e.to_string()))?;
+    if let Some(t) = args.threads {
+        if t == 0 {
+            return Err(Failure::Input("--threads = 0 is out of range: allowed >= 1".into()));
+        }
+        // Ignore the error of a second initialisation (only in tests).
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(t).build_global();
+    }
+    Ok((study, text))
+}
+
+fn poincare_json(section: &[Vec<f64>]) -> Value {
+    let mut m = serde_json::Map::new();
+    for (name, i) in POINCARE_SIGNALS {
+        m.insert(name.into(), json!(section.iter().map(|r| r[i]).collect::<Vec<f64>>()));
+    }
+    Value::Object(m)
+}
+
+fn response_summary(model: &WaterGearRotor, r: &Response<STATES>, tolerance: f64) -> Value {
+    let ok = r.report.status.is_ok();
+    let section: Vec<Vec<f64>> = if ok {
+        r.section.points.iter().map(|p| p.to_vec()).collect()
+    } else {
+        Vec::new()
+    };
+    let g = model.groups();
+    json!({
+        "status": r.report.status.label(),
+        "status_detail": if ok { String::new() } else { r.report.status.to_string() },
+        "reliable": !r.report.unreliable(tolerance),
+        "speed_ratio": g.speed_ratio,
+        "spin_rad_s": g.spin_rad_s,
+        "reynolds": g.reynolds,
+        "turbulence_factor": g.turbulence_factor,
+        "poincare_unit": "radial clearance C",
+        "poincare": poincare_json(&section),
+        "revolutions": r.report.t / std::f64::consts::TAU,
+        "max_error_estimate": r.report.max_error_estimate,
+        "max_substeps": r.report.max_substeps,
+        "max_stability_ratio": r.report.max_stability_ratio,
+        "rhs_evaluations": r.report.rhs_evaluations,
+        "wall_seconds": r.wall_seconds,
+    })
+}
+
+fn print_json(v: &Value) {
+    println!("{}", serde_json::to_string(v).expect("serialisable"));
+}
+
+fn default_out(args: &StudyArgs, stem: &str) -> PathBuf {
+    args.out.clone().unwrap_or_else(|| {
+        let study = args
+            .study
+            .as_ref()
+            .and_then(|p| p.file_stem())
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| stem.to_string());
+        PathBuf::from("gearwhirl-out").join(study)
+    })
+}
+
+/// `gearwhirl simulate`.
+pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
+    let (study, text) = load(args)?;
+    let model = study.model()?;
+    let x0 = study.initial_state(&model);
+    let mut settings = study.response;
+    settings.record_series = args.out.is_some();
+    eprintln!(
+        "simulating s = {} ({} + {} revolutions, {} steps per revolution)",
+        study.speed_ratio, settings.transient_revolutions, settings.recorded_revolutions, settings.steps_per_revolution
+    );
+    let r = run_response(&model, x0, &settings);
+    let mut summary = response_summary(&model, &r, study.tolerance);
+    if let Some(dir) = &args.out {
+        if r.report.status.is_ok() {
+            let mut out = OutDir::create(dir)?;
+            write_simulation(&mut out, "simulate", &study, &r, &[0, 6, 4])?;
+            summary["files"] = json!(out.files.clone());
+            out.manifest("simulate", &text, summary.clone(), clock.elapsed().as_secs_f64())?;
+        }
+    }
+    if args.json {
+        print_json(&summary);
+    } else {
+        eprintln!("status: {}", r.report.status);
+    }
+    if !r.report.status.is_ok() {
+        return Err(Failure::Compute(format!("simulation {}", r.report.status)));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes a simulation's section, series, spectra and figures.
+fn write_simulation(
+    out: &mut OutDir,
+    stem: &str,
+    study: &Study,
+    r: &Response<STATES>,
+    spectrum_signals: &[usize],
+) -> Result<(), Failure> {
+    let mut header = vec!["tau"];
+    header.extend(STATE_NAMES);
+    let rows: Vec<Vec<f64>> = r
+        .section
+        .points
+        .iter()
+        .zip(&r.section.times)
+        .map(|(p, &t)| std::iter::once(t).chain(p.iter().copied()).collect())
+        .collect();
+    out.csv(&format!("{stem}-poincare.csv"), &header, &rows)?;
+    if let Some(series) = &r.series {
+        let n = series.len();
+        let mut data = Vec::with_capacity(n * (STATES + 1));
+        for (k, &t) in series.times.iter().enumerate() {
+            data.push(t);
+            data.extend_from_slice(&series.data[k * STATES..(k + 1) * STATES]);
+        }
+        out.npy(&format!("{stem}-series.npy"), n, STATES + 1, &data)?;
+        out.text(
+            &format!("{stem}-series.columns.txt"),
+            &format!("{}\n", header.join(",")),
+        )?;
+        let dt = study.response.step() * series.every as f64;
+        let spectra = figures::spectra(series, spectrum_signals, dt)?;
+        let mut cols = vec!["frequency_per_spin".to_string()];
+        cols.extend(spectrum_signals.iter().map(|&i| format!("amplitude_{}", STATE_NAMES[i])));
+        let cols_ref: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
+        let nf = spectra.first().map(|s| s.frequency.len()).unwrap_or(0);
+        let srows: Vec<Vec<f64>> = (0..nf)
+            .map(|k| {
+                std::iter::once(spectra[0].frequency[k])
+                    .chain(spectra.iter().map(|s| s.amplitude[k]))
+                    .collect()
+            })
+            .collect();
+        out.csv(&format!("{stem}-spectrum.csv"), &cols_ref, &srows)?;
+        let paths = figures::simulation_figures(&out.dir, stem, study, r, series, spectrum_signals, &spectra)?;
+        out.figures(&paths);
+    }
+    Ok(())
+}
+
+fn continuation_of(c: ContinuationArg) -> Continuation {
+    match c {
+        ContinuationArg::None => Continuation::None,
+        ContinuationArg::Forward => Continuation::Forward,
+        ContinuationArg::Backward => Continuation::Backward,
+        ContinuationArg::Both => Continuation::Both,
+    }
+}
+
+/// Runs a sweep of `param` with the study as base, with progress and optional resume.
+fn sweep(
+    study: &Study,
+    param: &SweepParameter,
+    values: &[f64],
+    continuation: Continuation,
+    store: Option<&dyn PointStore>,
+) -> BifurcationDiagram {
+    let branches = if continuation == Continuation::Both { 2 } else { 1 };
+    let bar = progress::bar((values.len() * branches) as u64, "sweep");
+    let tick = |_: &SweepPoint| bar.inc(1);
+    let build = |v: f64| -> Result<(WaterGearRotor, [f64; STATES]), String> {
+        let s = study.at(param, v).map_err(|e| e.to_string())?;
+        let m = s.model().map_err(|e| e.to_string())?;
+        let x0 = s.initial_state(&m);
+        Ok((m, x0))
+    };
+    let opts = SweepOptions {
+        continuation,
+        store,
+        progress: &tick,
+        reliability_tolerance: study.tolerance,
+        parallel: true,
+    };
+    let d = run_sweep(&param.short(), values, build, &study.response, &opts);
+    bar.finish_and_clear();
+    d
+}
+
+/// Validates every sweep value up front so that bad input produces no output at all.
+fn check_values(study: &Study, param: &SweepParameter, values: &[f64]) -> Result<(), Failure> {
+    for &v in values {
+        study
+            .at(param, v)
+            .map_err(|e| Failure::Input(format!("at {} = {v}: {e}", param.short())))?;
+    }
+    Ok(())
+}
+
+fn point_json(p: &SweepPoint, file: Option<&str>) -> Value {
+    json!({
+        "value": p.value,
+        "branch": p.branch.name(),
+        "status": p.status.label,
+        "status_detail": p.status.detail,
+        "reliable": p.status.reliable,
+        "max_error_estimate": p.max_error_estimate,
+        "max_substeps": p.max_substeps,
+        "poincare": poincare_json(&p.section),
+        "file": file,
+    })
+}
+
+/// Writes a bifurcation diagram's data and figures; returns its JSON summary.
+fn write_bifurcation(
+    out: &mut OutDir,
+    name: &str,
+    param: &SweepParameter,
+    d: &BifurcationDiagram,
+    signals: &[usize],
+    study: &Study,
+) -> Result<Value, Failure> {
+    let mut header = vec!["value", "branch", "point", "revolution"];
+    header.extend(STATE_NAMES);
+    let mut rows = Vec::new();
+    for p in &d.points {
+        let branch = match p.branch.name() {
+            "forward" => 1.0,
+            "backward" => 2.0,
+            _ => 0.0,
+        };
+        for (k, s) in p.section.iter().enumerate() {
+            let mut row = vec![p.value, branch, p.index as f64, k as f64];
+            row.extend_from_slice(s);
+            rows.push(row);
+        }
+    }
+    let csv = format!("{name}.csv");
+    out.csv(&csv, &header, &rows)?;
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    out.npy(&format!("{name}.npy"), rows.len(), header.len(), &flat)?;
+    let status_rows: Vec<String> = d
+        .points
+        .iter()
+        .map(|p| {
+            format!(
+                "{:?},{},{},{},{},{:?},{},\"{}\"",
+                p.value,
+                p.branch.name(),
+                p.index,
+                p.status.label,
+                p.status.reliable,
+                p.max_error_estimate,
+                p.max_substeps,
+                p.status.detail.replace('"', "'")
+            )
+        })
+        .collect();
+    out.text(
+        &format!("{name}-status.csv"),
+        &format!(
+            "value,branch,point,status,reliable,max_error_estimate,max_substeps,detail\n{}\n",
+            status_rows.join("\n")
+        ),
+    )?;
+    let paths = figures::bifurcation(&out.dir, name, param, d, signals, study)?;
+    out.figures(&paths);
+    Ok(json!({
+        "kind": "bifurcation",
+        "name": name,
+        "parameter": param.short(),
+        "parameter_label": param.label(),
+        "continuation": d.continuation,
+        "failures": d.failures(),
+        "points": d.points.iter().map(|p| point_json(p, Some(&csv))).collect::<Vec<_>>(),
+    }))
+}
+
+fn store_for(dir: &Path, name: &str, resume: bool) -> Result<DirectoryStore, Failure> {
+    let pdir = dir.join("points").join(name);
+    if !resume && pdir.exists() {
+        std::fs::remove_dir_all(&pdir)
+            .map_err(|e| Failure::Compute(format!("cannot clear {}: {e}", pdir.display())))?;
+    }
+    Ok(DirectoryStore::new(pdir))
+}
+
+/// `gearwhirl bifurcation`.
+pub fn bifurcation(
+    args: &StudyArgs,
+    param: &str,
+    from: f64,
+    to: f64,
+    steps: usize,
+    continuation: ContinuationArg,
+    resume: bool,
+) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
+    let (study, text) = load(args)?;
+    let param = SweepParameter::parse(param)?;
+    let values = sweep_values("--", from, to, steps)?;
+    check_values(&study, &param, &values)?;
+    let dir = default_out(args, "bifurcation");
+    let mut out = OutDir::create(&dir)?;
+    let name = format!("bifurcation-{}", param.short());
+    let store = store_for(&dir, &name, resume)?;
+    eprintln!("sweeping {} over {} values from {from} to {to}", param.label(), values.len());
+    let d = sweep(&study, &param, &values, continuation_of(continuation), Some(&store));
+    let summary = write_bifurcation(&mut out, &name, &param, &d, &[0, 6, 4], &study)?;
+    out.manifest("bifurcation", &text, json!([summary.clone()]), clock.elapsed().as_secs_f64())?;
+    if args.json {
+        print_json(&summary);
+    }
+    eprintln!(
+        "{} points, {} not ok; results in {}",
+        d.points.len(),
+        d.failures(),
+        dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `gearwhirl run`.
+pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
+    if args.study.is_none() {
+        return Err(Failure::Input("`run` needs a study file".into()));
+    }
+    let (study, text) = load(args)?;
+    if study.analyses.is_empty() {
+        return Err(Failure::Input("the study lists no [[analysis]]".into()));
+    }
+    for a in &study.analyses {
+        match a {
+            Analysis::Bifurcation { param, values, .. } | Analysis::Orbits { param, values, .. } => {
+                check_values(&study, param, values)?
+            }
+            Analysis::Simulate { .. } => {}
+        }
+    }
+    let dir = default_out(args, "run");
+    let mut out = OutDir::create(&dir)?;
+    let mut results = Vec::new();
+    for a in &study.analyses {
+        match a {
+            Analysis::Bifurcation {
+                name,
+                param,
+                values,
+                continuation,
+                signals,
+            } => {
+                eprintln!("{name}: {} over {} values", param.label(), values.len());
+                let store = store_for(&dir, name, resume)?;
+                let d = sweep(&study, param, values, *continuation, Some(&store));
+                results.push(write_bifurcation(&mut out, name, param, &d, signals, &study)?);
+            }
+            Analysis::Orbits {
+                name,
+                param,
+                values,
+                revolutions_shown,
+            } => {
+                eprintln!("{name}: orbits at {} = {values:?}", param.short());
+                results.push(orbits(&mut out, name, &study, param, values, *revolutions_shown)?);
+            }
+            Analysis::Simulate { name, signals } => {
+                eprintln!("{name}: s = {}", study.speed_ratio);
+                let model = study.model()?;
+                let mut settings = study.response;
+                settings.record_series = true;
+                let r = run_response(&model, study.initial_state(&model), &settings);
+                let mut summary = response_summary(&model, &r, study.tolerance);
+                if r.report.status.is_ok() {
+                    write_simulation(&mut out, name, &study, &r, signals)?;
+                }
+                summary["kind"] = json!("simulate");
+                summary["name"] = json!(name);
+                results.push(summary);
+            }
+        }
+    }
+    let results = Value::Array(results);
+    out.manifest("run", &text, results.clone(), clock.elapsed().as_secs_f64())?;
+    if args.json {
+        print_json(&json!({ "analyses": results, "out": dir.display().to_string() }));
+    }
+    eprintln!("done in {:.1} s; results in {}", clock.elapsed().as_secs_f64(), dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Orbit/Poincaré panels at a list of values (run in parallel, collected in order).
+fn orbits(
+    out: &mut OutDir,
+    name: &str,
+    study: &Study,
+    param: &SweepParameter,
+    values: &[f64],
+    revolutions_shown: u32,
+) -> Result<Value, Failure> {
+    use rayon::prelude::*;
+    let bar = progress::bar(values.len() as u64, "orbits");
+    let runs: Vec<Result<(Study, Response<STATES>), Failure>> = values
+        .par_iter()
+        .map(|&v| {
+            let s = study.at(param, v)?;
+            let m = s.model()?;
+            let mut settings: ResponseSettings = s.response;
+            settings.record_series = true;
+            let r = run_response(&m, s.initial_state(&m), &settings);
+            bar.inc(1);
+            Ok((s, r))
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut cases = Vec::new();
+    let mut summaries = Vec::new();
+    for (v, run) in values.iter().zip(runs) {
+        let (s, r) = run?;
+        let model = s.model()?;
+        let mut summary = response_summary(&model, &r, s.tolerance);
+        summary["value"] = json!(v);
+        summaries.push(summary);
+        if r.report.status.is_ok() {
+            let stem = format!("{name}-{}{}", param.short(), v);
+            write_simulation(out, &stem, &s, &r, &[0, 6, 4])?;
+        }
+        cases.push((*v, r));
+    }
+    let paths = figures::orbits(&out.dir, name, param, &cases, revolutions_shown, study)?;
+    out.figures(&paths);
+    Ok(json!({ "kind": "orbits", "name": name, "parameter": param.short(), "points": summaries }))
+}
+
+/// `gearwhirl keys`: every study key with its default.
+pub fn keys() -> Result<ExitCode, Failure> {
+    let text = toml::to_string(&RawStudy::minimal()).map_err(|e| Failure::Compute(e.to_string()))?;
+    println!("# Every key of a study file, with its default value (units in the key names).");
+    println!("# [initial] takes state names: {}", STATE_NAMES.join(", "));
+    println!("{text}");
+    Ok(ExitCode::SUCCESS)
+}

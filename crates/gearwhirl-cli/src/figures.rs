@@ -1,0 +1,235 @@
+//! Glue between result types and the figure crate.
+
+use crate::Failure;
+use gearwhirl::analysis::bifurcation::{BifurcationDiagram, Branch, Continuation};
+use gearwhirl::analysis::response::Response;
+use gearwhirl::analysis::spectrum::{amplitude_spectrum, Spectrum, Window};
+use gearwhirl::config::{FigureFormat, Study, SweepParameter};
+use gearwhirl::integrate::observers::Recorder;
+use gearwhirl::model::water_gear_rotor::{STATES, STATE_NAMES};
+use gearwhirl_plot::{
+    bifurcation_figure, bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure,
+    time_series_figure, write_figure, Figure, Format, OrbitBody, OrbitCase, Style,
+};
+use std::f64::consts::TAU;
+use std::path::{Path, PathBuf};
+
+/// The bodies whose centre orbits are drawn: (name, x index, y index, x label, y label).
+const BODIES: [(&str, usize, usize, &str, &str); 4] = [
+    ("bearing centre B", 0, 1, "x_b / C", "y_b / C"),
+    ("journal J", 2, 3, "x_j / C", "y_j / C"),
+    ("rotor centre R", 4, 5, "x_r / C", "y_r / C"),
+    ("gear centre G", 6, 7, "x_g / C", "y_g / C"),
+];
+
+fn formats(study: &Study) -> Vec<Format> {
+    study
+        .formats
+        .iter()
+        .map(|f| match f {
+            FigureFormat::Png => Format::Png,
+            FigureFormat::Svg => Format::Svg,
+        })
+        .collect()
+}
+
+fn write(dir: &Path, stem: &str, fig: &Figure, study: &Study) -> Result<Vec<PathBuf>, Failure> {
+    let fmts = formats(study);
+    if fmts.is_empty() {
+        return Ok(Vec::new());
+    }
+    write_figure(fig, &dir.join(stem), &fmts, &Style::for_figure(fig))
+        .map_err(|e| Failure::Compute(format!("figure {stem}: {e}")))
+}
+
+fn label(i: usize) -> String {
+    format!("{} / C", STATE_NAMES[i])
+}
+
+/// Hann-windowed amplitude spectra of recorded signals, frequency in multiples of the spin
+/// frequency (τ = ωt, so f/f_spin = 2π·k/(NΔτ)).
+pub fn spectra(series: &Recorder, signals: &[usize], dt: f64) -> Result<Vec<Spectrum>, Failure> {
+    signals
+        .iter()
+        .map(|&i| {
+            amplitude_spectrum(&series.column(i), dt, Window::Hann, TAU, "multiples of the spin frequency")
+                .map_err(|e| Failure::Compute(format!("spectrum of {}: {e}", STATE_NAMES[i])))
+        })
+        .collect()
+}
+
+fn orbit_case(r: &Response<STATES>, series: &Recorder, xi: usize, yi: usize, revs: u32, spr: u32) -> OrbitCase {
+    let per_rev = (spr as usize / series.every as usize).max(1);
+    let n = series.len();
+    let keep = (revs as usize * per_rev).min(n);
+    let (cx, cy) = (series.column(xi), series.column(yi));
+    OrbitCase {
+        orbit: (n - keep..n).map(|k| (cx[k], cy[k])).collect(),
+        poincare: r.section.points.iter().map(|p| (p[xi], p[yi])).collect(),
+    }
+}
+
+/// Orbits with section points, time series and spectra of one simulation.
+pub fn simulation_figures(
+    dir: &Path,
+    stem: &str,
+    study: &Study,
+    r: &Response<STATES>,
+    series: &Recorder,
+    signals: &[usize],
+    spectra: &[Spectrum],
+) -> Result<Vec<PathBuf>, Failure> {
+    let spr = study.response.steps_per_revolution;
+    let bodies: Vec<OrbitBody> = BODIES
+        .iter()
+        .map(|&(name, _, _, xl, yl)| OrbitBody {
+            name,
+            x_label: xl,
+            y_label: yl,
+        })
+        .collect();
+    let revs = study.response.recorded_revolutions.min(20);
+    let cases = vec![BODIES
+        .iter()
+        .map(|&(_, xi, yi, _, _)| orbit_case(r, series, xi, yi, revs, spr))
+        .collect()];
+    let mut fig = orbit_poincare_figure("s", &[study.speed_ratio], &bodies, &cases);
+    fig.title = Some(format!(
+        "Orbits (last {revs} revolutions) and stroboscopic Poincaré points, s = {}",
+        study.speed_ratio
+    ));
+    let mut paths = write(dir, &format!("{stem}-orbits"), &fig, study)?;
+
+    // Time series: the last 10 revolutions.
+    let per_rev = (spr as u64 / series.every).max(1) as usize;
+    let n = series.len();
+    let keep = (10 * per_rev).min(n);
+    let panels: Vec<(String, Vec<(f64, f64)>)> = signals
+        .iter()
+        .map(|&i| {
+            let c = series.column(i);
+            (label(i), (n - keep..n).map(|k| (series.times[k] / TAU, c[k])).collect())
+        })
+        .collect();
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+    let mut fig = time_series_figure("revolutions τ/2π", &refs);
+    fig.title = Some(format!("Time series, s = {}", study.speed_ratio));
+    paths.extend(write(dir, &format!("{stem}-series"), &fig, study)?);
+
+    // Spectra up to 30× spin (the mesh frequency is z_p = 20× spin).
+    let fmax = 30.0;
+    let panels: Vec<(String, Vec<(f64, f64)>)> = signals
+        .iter()
+        .zip(spectra)
+        .map(|(&i, s)| {
+            let pts = s
+                .frequency
+                .iter()
+                .zip(&s.amplitude)
+                .filter(|(f, _)| **f <= fmax && **f > 0.0)
+                .map(|(&f, &a)| (f, a))
+                .collect();
+            (format!("|{}| / C", STATE_NAMES[i]), pts)
+        })
+        .collect();
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+    let mut fig = spectrum_figure("frequency / spin frequency", &refs);
+    fig.title = Some(format!("Amplitude spectra (Hann window), s = {}", study.speed_ratio));
+    paths.extend(write(dir, &format!("{stem}-spectrum"), &fig, study)?);
+    Ok(paths)
+}
+
+/// Bifurcation diagram: section values of each signal against the parameter; with two
+/// continuation branches, forward and backward in two colours.
+pub fn bifurcation(
+    dir: &Path,
+    name: &str,
+    param: &SweepParameter,
+    d: &BifurcationDiagram,
+    signals: &[usize],
+    study: &Study,
+) -> Result<Vec<PathBuf>, Failure> {
+    let xlabel = param.label();
+    let mut fig = if d.continuation == Continuation::Both {
+        let panels: Vec<(String, Vec<(f64, f64, u8)>)> = signals
+            .iter()
+            .map(|&i| {
+                let pts = d
+                    .points
+                    .iter()
+                    .filter(|p| p.status.is_ok())
+                    .flat_map(|p| {
+                        let class = if p.branch == Branch::Backward { 1 } else { 0 };
+                        p.section.iter().map(move |s| (p.value, s[i], class))
+                    })
+                    .collect();
+                (label(i), pts)
+            })
+            .collect();
+        let refs: Vec<(&str, Vec<(f64, f64, u8)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+        bifurcation_figure_classified(&xlabel, &refs, &["forward sweep", "backward sweep"])
+    } else {
+        let panels: Vec<(String, Vec<(f64, f64)>)> = signals
+            .iter()
+            .map(|&i| {
+                let pts = d
+                    .points
+                    .iter()
+                    .filter(|p| p.status.is_ok())
+                    .flat_map(|p| p.section.iter().map(move |s| (p.value, s[i])))
+                    .collect();
+                (label(i), pts)
+            })
+            .collect();
+        let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+        bifurcation_figure(&xlabel, &refs)
+    };
+    let failed = d.failures();
+    fig.title = Some(format!(
+        "Bifurcation diagram (stroboscopic section) over {}{}",
+        param.label(),
+        if failed > 0 {
+            format!(" — {failed} point(s) not ok, see status file")
+        } else {
+            String::new()
+        }
+    ));
+    write(dir, name, &fig, study)
+}
+
+/// A grid of orbit/Poincaré panels: one row per parameter value, one column per body.
+pub fn orbits(
+    dir: &Path,
+    name: &str,
+    param: &SweepParameter,
+    cases: &[(f64, Response<STATES>)],
+    revolutions_shown: u32,
+    study: &Study,
+) -> Result<Vec<PathBuf>, Failure> {
+    let bodies: Vec<OrbitBody> = BODIES
+        .iter()
+        .map(|&(name, _, _, xl, yl)| OrbitBody {
+            name,
+            x_label: xl,
+            y_label: yl,
+        })
+        .collect();
+    let values: Vec<f64> = cases.iter().map(|(v, _)| *v).collect();
+    let rows: Vec<Vec<OrbitCase>> = cases
+        .iter()
+        .map(|(_, r)| match (&r.series, r.report.status.is_ok()) {
+            (Some(series), true) => BODIES
+                .iter()
+                .map(|&(_, xi, yi, _, _)| {
+                    orbit_case(r, series, xi, yi, revolutions_shown, study.response.steps_per_revolution)
+                })
+                .collect(),
+            _ => vec![OrbitCase::default(); BODIES.len()],
+        })
+        .collect();
+    let mut fig = orbit_poincare_figure(&param.short(), &values, &bodies, &rows);
+    fig.title = Some(format!(
+        "Orbits (last {revolutions_shown} revolutions) and stroboscopic Poincaré points"
+    ));
+    write(dir, name, &fig, study)
+}
