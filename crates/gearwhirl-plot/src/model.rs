@@ -90,7 +90,7 @@ pub struct Style {
     pub tick_font_size: f64,
     /// Font size of the figure title (pixels).
     pub title_font_size: f64,
-    /// Side of a [`Marker::Square`]-less point (tiny points, pixels); `1` draws single pixels.
+    /// Side of [`Marker::Pixel`] points in pixels; `1` draws single pixels.
     pub point_size: u32,
     /// Radius of emphasised dots ([`Marker::Dot`] without an explicit radius), pixels.
     pub marker_size: u32,

@@ -134,7 +134,7 @@ fn fill_rect<DB: DrawingBackend>(
     let (a, b) = (x0.round() as i32, y0.round() as i32);
     let (c, d) = (x1.round() as i32, y1.round() as i32);
     // plotters rectangles exclude their bottom-right corner (bitmap and SVG alike)
-    let (c, d) = (c.max(a + 1), d.max(b + 1));
+    let (c, d) = (c.max(a.saturating_add(1)), d.max(b.saturating_add(1)));
     area.draw(&Rectangle::new([(a, b), (c, d)], rgb(color).filled()))
 }
 
@@ -248,6 +248,9 @@ fn base_ranges(panel: &Panel, data: &[Vec<Option<(f64, f64)>>]) -> ((f64, f64), 
     };
     let x = match panel.x_range.and_then(ticks::sanitize_range) {
         Some(r) => r,
+        None if has_data && only_lines && !panel.equal_aspect && all.xmax > all.xmin => {
+            ticks::snap_range(all.xmin, all.xmax, 0.02)
+        }
         None if has_data => ticks::fit_range(all.xmin, all.xmax, x_pad),
         None => (0.0, 1.0),
     };
@@ -683,7 +686,53 @@ fn line_paths(sc: &Scale, pts: &[Option<(f64, f64)>]) -> Vec<Vec<(i32, i32)>> {
         cur.push(p);
     }
     flush(&mut cur, &mut paths);
-    paths
+    paths.into_iter().map(compress_columns).collect()
+}
+
+/// Within each run of consecutive vertices in the same pixel column, keeps only the first, the
+/// lowest, the highest and the last: the drawn pixels are the same, the path much shorter for
+/// long time series (and the SVG much smaller).
+fn compress_columns(path: Vec<(i32, i32)>) -> Vec<(i32, i32)> {
+    if path.len() <= 4 {
+        return path;
+    }
+    let mut out = Vec::with_capacity(path.len().min(4096));
+    let mut i = 0;
+    while i < path.len() {
+        let x = path[i].0;
+        let mut j = i + 1;
+        while j < path.len() && path[j].0 == x {
+            j += 1;
+        }
+        let run = &path[i..j];
+        if run.len() <= 4 {
+            out.extend_from_slice(run);
+        } else {
+            let (mut imin, mut imax) = (0, 0);
+            for (k, p) in run.iter().enumerate() {
+                if p.1 < run[imin].1 {
+                    imin = k;
+                }
+                if p.1 > run[imax].1 {
+                    imax = k;
+                }
+            }
+            out.push(run[0]);
+            let (a, b) = if imin <= imax {
+                (imin, imax)
+            } else {
+                (imax, imin)
+            };
+            for k in [a, b] {
+                if k != 0 && k != run.len() - 1 && out.last() != Some(&run[k]) {
+                    out.push(run[k]);
+                }
+            }
+            out.push(run[run.len() - 1]);
+        }
+        i = j;
+    }
+    out
 }
 
 fn draw_path<DB: DrawingBackend>(
@@ -835,7 +884,7 @@ fn draw_sample<DB: DrawingBackend>(
         let c = rgb(col);
         match marker_px(ctx, marker) {
             MarkerPx::Square(s) => {
-                let s = s.max((0.5 * fs).round() as i32);
+                let s = s.max((0.6 * fs).round() as i32);
                 let a = (cx - s / 2, cy - s / 2);
                 area.draw(&Rectangle::new([a, (a.0 + s, a.1 + s)], c.filled()))?;
             }
@@ -1051,6 +1100,63 @@ mod tests {
         (x0, y0, x1, y1)
     }
 
+    fn scale() -> Scale {
+        Scale {
+            x: (0.0, 10.0),
+            y: (0.0, 10.0),
+            plot: Rect {
+                x0: 0.0,
+                y0: 0.0,
+                x1: 100.0,
+                y1: 100.0,
+            },
+        }
+    }
+
+    #[test]
+    fn lines_are_clipped_and_broken() {
+        let sc = scale();
+        // crosses the right edge and comes back: two pieces, ends on the border
+        let pts = vec![Some((5.0, 5.0)), Some((15.0, 5.0)), Some((5.0, 6.0))];
+        let paths = line_paths(&sc, &pts);
+        assert_eq!(paths.len(), 2, "{paths:?}");
+        assert_eq!(paths[0], vec![(50, 50), (100, 50)]);
+        assert_eq!(paths[1][0].0, 100);
+        // a break (non-finite point) splits the line
+        let pts = vec![
+            Some((1.0, 1.0)),
+            Some((2.0, 2.0)),
+            None,
+            Some((3.0, 3.0)),
+            Some((4.0, 4.0)),
+        ];
+        assert_eq!(line_paths(&sc, &pts).len(), 2);
+        // entirely outside: nothing
+        let pts = vec![Some((-5.0, 20.0)), Some((-1.0, 30.0))];
+        assert!(line_paths(&sc, &pts).is_empty());
+        // passing through the box from outside to outside
+        let pts = vec![Some((-5.0, 5.0)), Some((15.0, 5.0))];
+        assert_eq!(line_paths(&sc, &pts), vec![vec![(0, 50), (100, 50)]]);
+    }
+
+    #[test]
+    fn column_compression_keeps_extremes() {
+        let path = vec![(0, 5), (1, 3), (1, 9), (1, 1), (1, 7), (1, 4), (2, 2)];
+        assert_eq!(
+            compress_columns(path),
+            vec![(0, 5), (1, 3), (1, 9), (1, 1), (1, 4), (2, 2)]
+        );
+    }
+
+    #[test]
+    fn equal_aspect_equalises_units() {
+        let (x, y) = equal_aspect((0.0, 1.0), (0.0, 4.0), 200.0, 100.0);
+        let ux = (x.1 - x.0) / 200.0;
+        let uy = (y.1 - y.0) / 100.0;
+        assert!((ux - uy).abs() < 1e-12);
+        assert_eq!(y, (0.0, 4.0));
+    }
+
     #[test]
     fn vertical_text_is_vertical() {
         crate::ensure_font().unwrap();
@@ -1061,7 +1167,6 @@ mod tests {
             root.present().unwrap();
         }
         let (x0, y0, x1, y1) = ink_box(&buf, 300);
-        eprintln!("{x0} {y0} {x1} {y1}");
         assert!(y1 - y0 > 3 * (x1 - x0), "{x0} {y0} {x1} {y1}");
     }
 }

@@ -56,6 +56,9 @@ fn nice_step(lo: f64, hi: f64, max_ticks: f64) -> f64 {
         return 1.0;
     }
     let mag = 10f64.powf(raw.log10().floor());
+    if !(mag.is_finite() && mag > 0.0) {
+        return raw;
+    }
     for m in [1.0, 2.0, 2.5, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0] {
         let step = m * mag;
         let n = (hi / step + 1e-9).floor() - (lo / step - 1e-9).ceil() + 1.0;
@@ -96,6 +99,9 @@ pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     }
     let target = target.max(2) as f64;
     let step = nice_step(lo, hi, target + 1.0);
+    if !(step.is_finite() && step > 0.0) {
+        return Ticks::default();
+    }
     let first = (lo / step - 1e-9).ceil();
     let last = (hi / step + 1e-9).floor();
     let count = (last - first) as i64;
@@ -231,6 +237,22 @@ pub(crate) fn fit_range(min: f64, max: f64, pad: f64) -> (f64, f64) {
     (min - pad * span, max + pad * span)
 }
 
+/// Extends `[lo, hi]` to the nearest round values when they are within `tol` (fraction of
+/// the span) — so that a time axis of data on [0, 19.998] runs to 20 with a tick there.
+pub(crate) fn snap_range(lo: f64, hi: f64, tol: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return (lo, hi);
+    }
+    let step = nice_step(lo, hi, 9.0);
+    let nlo = (lo / step).floor() * step;
+    let nhi = (hi / step).ceil() * step;
+    (
+        if lo - nlo <= tol * span { nlo } else { lo },
+        if nhi - hi <= tol * span { nhi } else { hi },
+    )
+}
+
 /// Whole-decade range in log10 space for positive data `[min, max]`, spanning at most
 /// `max_decades` (the top is kept).
 pub(crate) fn fit_log_range(min: f64, max: f64, max_decades: f64) -> (f64, f64) {
@@ -293,5 +315,12 @@ mod tests {
         assert_eq!(fit_range(0.0, 0.0, 0.05), (-1.0, 1.0));
         assert_eq!(fit_log_range(1.0, 1.0, 8.0), (-1.0, 1.0));
         assert_eq!(fit_log_range(1e-20, 3.0, 8.0), (-7.0, 1.0));
+    }
+
+    #[test]
+    fn snapping_to_round_ends() {
+        assert_eq!(snap_range(0.0, 7.998, 0.02), (0.0, 8.0));
+        assert_eq!(snap_range(0.0, 19.999, 0.02), (0.0, 20.0));
+        assert_eq!(snap_range(0.13, 7.5, 0.01), (0.13, 7.5));
     }
 }
