@@ -26,6 +26,22 @@
 //! frequency in multiples of the spin frequency: `f_k = 2π·k/(NΔτ)` (so synchronous whirl
 //! is at 1, half-frequency oil whirl near 0.5). `unit` names the resulting unit for labels
 //! (`"× spin"`, `"Hz"`).
+//!
+//! ```
+//! use gearwhirl::analysis::spectrum::{amplitude_spectrum, dominant_peaks, Window};
+//! use std::f64::consts::TAU;
+//!
+//! // 32 revolutions of a rotor in τ = ωt, 64 samples per revolution: synchronous whirl of
+//! // amplitude 1 plus half-frequency whirl of amplitude 0.3.
+//! let dtau = TAU / 64.0;
+//! let x: Vec<f64> = (0..64 * 32)
+//!     .map(|i| (i as f64 * dtau).cos() + 0.3 * (0.5 * i as f64 * dtau).cos())
+//!     .collect();
+//! let s = amplitude_spectrum(&x, dtau, Window::Hann, TAU, "× spin").unwrap();
+//! let peaks = dominant_peaks(&s, 2, 0.05);
+//! assert!((peaks[0].frequency - 1.0).abs() < 1e-12 && (peaks[0].amplitude - 1.0).abs() < 1e-12);
+//! assert!((peaks[1].frequency - 0.5).abs() < 1e-12 && (peaks[1].amplitude - 0.3).abs() < 1e-12);
+//! ```
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;

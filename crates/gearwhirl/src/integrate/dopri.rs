@@ -29,6 +29,26 @@
 //! Observers that keep data allocate only when they record.
 //!
 //! Integration backwards in time (`t_end < t0`) is supported.
+//!
+//! ```
+//! use gearwhirl::integrate::dopri::{integrate_dense, integrate_to_times, DopriConfig};
+//! use gearwhirl::integrate::events::{Direction, HyperplaneSection};
+//! use gearwhirl::reference::Lorenz;
+//!
+//! let cfg = DopriConfig::with_tolerances(1e-10, 1e-10);
+//! // States at t = 0, 0.5, 1.
+//! let out = integrate_to_times(&Lorenz::default(), 0.0, [1.0, 1.0, 20.0], &[0.0, 0.5, 1.0], &cfg);
+//! assert_eq!(out.x.len(), 3);
+//!
+//! // A Poincaré section z = 27 (rising) over 20 time units.
+//! let mut section = HyperplaneSection::coordinate(2, 27.0, Direction::Rising);
+//! let report = integrate_dense(
+//!     &Lorenz::default(), 0.0, [1.0, 1.0, 20.0], 20.0, &cfg, &mut (), &mut section,
+//! );
+//! assert!(report.status.is_ok());
+//! let section = section.into_section();
+//! assert!(section.points.iter().all(|p| (p.x[2] - 27.0).abs() < 1e-9));
+//! ```
 
 use super::{Observer, RunStatus, StopReason};
 use crate::system::{DynamicalSystem, StateFault};
@@ -829,6 +849,7 @@ where
             initial_step(sys, t, &x, &k1, direction, cfg, h_max)
         }
     };
+    report.next_step = h;
 
     let mut k2 = [0.0; N];
     let mut k3 = [0.0; N];
@@ -853,7 +874,12 @@ where
             report.status = RunStatus::StepLimit { t };
             break;
         }
-        if h.abs() < cfg.h_min || 0.1 * h.abs() <= t.abs() * f64::EPSILON {
+        // A NaN step (a model returning NaN at the start) also ends the run.
+        let remaining = (t_end - t).abs();
+        if h.is_nan()
+            || h.abs() < cfg.h_min.min(remaining)
+            || 0.1 * h.abs() <= t.abs() * f64::EPSILON
+        {
             report.status = RunStatus::StepLimit { t };
             break;
         }
@@ -980,14 +1006,6 @@ where
                 }
             }
 
-            t = t_new;
-            x = y1;
-            k1 = k7;
-            if let ControlFlow::Break(reason) = observer.observe(n, t, &x) {
-                report.status = RunStatus::from_stop(reason, t);
-                report.next_step = h;
-                break;
-            }
             if h_new.abs() > h_max {
                 h_new = direction * h_max;
             }
@@ -995,8 +1013,15 @@ where
                 h_new = direction * h_new.abs().min(h.abs());
             }
             reject = false;
+            t = t_new;
+            x = y1;
+            k1 = k7;
+            report.next_step = h_new;
+            if let ControlFlow::Break(reason) = observer.observe(n, t, &x) {
+                report.status = RunStatus::from_stop(reason, t);
+                break;
+            }
             if last {
-                report.next_step = h_new;
                 report.status = RunStatus::Completed;
                 break;
             }
@@ -1006,13 +1031,11 @@ where
             h /= inv_fac_min.min(fac11 / cfg.safety);
             reject = true;
             report.rejected_steps += 1;
+            report.next_step = h;
         }
     }
     report.t = t;
     report.x = x;
-    if report.next_step == 0.0 {
-        report.next_step = h;
-    }
     report
 }
 
@@ -1469,6 +1492,29 @@ mod tests {
         };
         integrate(&sys, 0.0, [1.0, 0.0], 1.0, &cfg, &mut obs);
         assert!(obs.worst <= 0.01 * (1.0 + ROUNDING));
+    }
+
+    /// Oracle: termination. A model that returns NaN beyond t = 1 makes every step fail;
+    /// the run must end with `StepLimit` near t = 1 after a bounded number of attempts
+    /// (the step shrinks by `fac_min` per rejection until it is below rounding of t), and a
+    /// model that is NaN from the start must end too (no NaN step size loop).
+    #[test]
+    fn non_finite_rhs_ends_the_run() {
+        struct Breaks(f64);
+        impl DynamicalSystem<1> for Breaks {
+            type Inputs = ();
+            fn inputs(&self, _t: f64) {}
+            fn rhs_with(&self, t: f64, _u: &(), _x: &[f64; 1], dx: &mut [f64; 1]) {
+                dx[0] = if t > self.0 { f64::NAN } else { 1.0 };
+            }
+        }
+        let cfg = DopriConfig::default();
+        let r = integrate(&Breaks(1.0), 0.0, [0.0], 10.0, &cfg, &mut ());
+        assert!(matches!(r.status, RunStatus::StepLimit { t } if (t - 1.0).abs() < 1e-6));
+        assert!(r.rejected_steps < 100, "{} rejections", r.rejected_steps);
+        let r = integrate(&Breaks(-1.0), 0.0, [0.0], 10.0, &cfg, &mut ());
+        assert!(matches!(r.status, RunStatus::StepLimit { t: 0.0 }));
+        assert!(r.rejected_steps < 1000);
     }
 
     /// Oracle: each field's documented range.

@@ -384,11 +384,9 @@ impl<G: EventFunction<N>, const N: usize> EventDetector<G, N> {
 
 impl<G: EventFunction<N>, const N: usize> StepObserver<N> for EventDetector<G, N> {
     fn start(&mut self, t0: f64, x0: &[f64; N]) {
-        match self.scanner.last {
-            // Continuing from where a previous run stopped: keep the post-crossing value.
-            Some((t, _)) if t == t0 => {}
-            _ => self.scanner.last = Some((t0, self.g.value(t0, x0))),
-        }
+        // Restarting from a stopping event gives back exactly the post-crossing value the
+        // detector saw (same interpolant evaluation), so the event is not found again.
+        self.scanner.last = Some((t0, self.g.value(t0, x0)));
     }
 
     fn step(&mut self, _n: u64, step: &DenseStep<N>) -> ControlFlow<StepStop> {
@@ -596,10 +594,7 @@ impl<const N: usize> HyperplaneSection<N> {
 
 impl<const N: usize> StepObserver<N> for HyperplaneSection<N> {
     fn start(&mut self, t0: f64, x0: &[f64; N]) {
-        match self.scanner.last {
-            Some((t, _)) if t == t0 => {}
-            _ => self.scanner.last = Some((t0, self.plane.signed_value(x0))),
-        }
+        self.scanner.last = Some((t0, self.plane.signed_value(x0)));
     }
 
     fn step(&mut self, _n: u64, step: &DenseStep<N>) -> ControlFlow<StepStop> {
