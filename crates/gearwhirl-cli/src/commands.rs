@@ -3,7 +3,8 @@
 use crate::output::OutDir;
 use crate::{figures, progress, ContinuationArg, Failure, StudyArgs};
 use gearwhirl::analysis::bifurcation::{
-    run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore, SweepOptions, SweepPoint,
+    run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore, SweepOptions,
+    SweepPoint,
 };
 use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
 use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
@@ -14,8 +15,14 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 /// The six signals of the `poincare` JSON object.
-const POINCARE_SIGNALS: [(&str, usize); 6] =
-    [("x_b", 0), ("y_b", 1), ("x_g", 6), ("y_g", 7), ("x_r", 4), ("y_r", 5)];
+const POINCARE_SIGNALS: [(&str, usize); 6] = [
+    ("x_b", 0),
+    ("y_b", 1),
+    ("x_g", 6),
+    ("y_g", 7),
+    ("x_r", 4),
+    ("y_r", 5),
+];
 
 /// Loads the study from a file or a preset and applies `--set`s.
 fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
@@ -28,11 +35,14 @@ fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     }
     let raw = match (&args.study, &args.preset) {
         (Some(_), Some(_)) => {
-            return Err(Failure::Input("give either a study file or --preset, not both".into()))
+            return Err(Failure::Input(
+                "give either a study file or --preset, not both".into(),
+            ))
         }
         (Some(path), None) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Failure::Input(format!("cannot read study file {}: {e}", path.display())))?;
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Failure::Input(format!("cannot read study file {}: {e}", path.display()))
+            })?;
             RawStudy::from_toml(&text, &path.display().to_string())?
         }
         (None, preset) => {
@@ -53,10 +63,14 @@ fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     let text = toml::to_string(&study.raw).map_err(|e| Failure::Compute(e.to_string()))?;
     if let Some(t) = args.threads {
         if t == 0 {
-            return Err(Failure::Input("--threads = 0 is out of range: allowed >= 1".into()));
+            return Err(Failure::Input(
+                "--threads = 0 is out of range: allowed >= 1".into(),
+            ));
         }
         // Ignore the error of a second initialisation (only in tests).
-        let _ = rayon::ThreadPoolBuilder::new().num_threads(t).build_global();
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global();
     }
     Ok((study, text))
 }
@@ -64,7 +78,10 @@ fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
 fn poincare_json(section: &[Vec<f64>]) -> Value {
     let mut m = serde_json::Map::new();
     for (name, i) in POINCARE_SIGNALS {
-        m.insert(name.into(), json!(section.iter().map(|r| r[i]).collect::<Vec<f64>>()));
+        m.insert(
+            name.into(),
+            json!(section.iter().map(|r| r[i]).collect::<Vec<f64>>()),
+        );
     }
     Value::Object(m)
 }
@@ -122,7 +139,10 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
     settings.record_series = args.out.is_some();
     eprintln!(
         "simulating s = {} ({} + {} revolutions, {} steps per revolution)",
-        study.speed_ratio, settings.transient_revolutions, settings.recorded_revolutions, settings.steps_per_revolution
+        study.speed_ratio,
+        settings.transient_revolutions,
+        settings.recorded_revolutions,
+        settings.steps_per_revolution
     );
     let r = run_response(&model, x0, &settings);
     let mut summary = response_summary(&model, &r, study.tolerance);
@@ -131,7 +151,12 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
             let mut out = OutDir::create(dir)?;
             write_simulation(&mut out, "simulate", &study, &r, &[0, 6, 4])?;
             summary["files"] = json!(out.files.clone());
-            out.manifest("simulate", &text, summary.clone(), clock.elapsed().as_secs_f64())?;
+            out.manifest(
+                "simulate",
+                &text,
+                summary.clone(),
+                clock.elapsed().as_secs_f64(),
+            )?;
         }
     }
     if args.json {
@@ -178,7 +203,11 @@ fn write_simulation(
         let dt = study.response.step() * series.every as f64;
         let spectra = figures::spectra(series, spectrum_signals, dt)?;
         let mut cols = vec!["frequency_per_spin".to_string()];
-        cols.extend(spectrum_signals.iter().map(|&i| format!("amplitude_{}", STATE_NAMES[i])));
+        cols.extend(
+            spectrum_signals
+                .iter()
+                .map(|&i| format!("amplitude_{}", STATE_NAMES[i])),
+        );
         let cols_ref: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
         let nf = spectra.first().map(|s| s.frequency.len()).unwrap_or(0);
         let srows: Vec<Vec<f64>> = (0..nf)
@@ -189,7 +218,15 @@ fn write_simulation(
             })
             .collect();
         out.csv(&format!("{stem}-spectrum.csv"), &cols_ref, &srows)?;
-        let paths = figures::simulation_figures(&out.dir, stem, study, r, series, spectrum_signals, &spectra)?;
+        let paths = figures::simulation_figures(
+            &out.dir,
+            stem,
+            study,
+            r,
+            series,
+            spectrum_signals,
+            &spectra,
+        )?;
         out.figures(&paths);
     }
     Ok(())
@@ -212,7 +249,11 @@ fn sweep(
     continuation: Continuation,
     store: Option<&dyn PointStore>,
 ) -> BifurcationDiagram {
-    let branches = if continuation == Continuation::Both { 2 } else { 1 };
+    let branches = if continuation == Continuation::Both {
+        2
+    } else {
+        1
+    };
     let bar = progress::bar((values.len() * branches) as u64, "sweep");
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(WaterGearRotor, [f64; STATES]), String> {
@@ -350,10 +391,25 @@ pub fn bifurcation(
     let mut out = OutDir::create(&dir)?;
     let name = format!("bifurcation-{}", param.short());
     let store = store_for(&dir, &name, resume)?;
-    eprintln!("sweeping {} over {} values from {from} to {to}", param.label(), values.len());
-    let d = sweep(&study, &param, &values, continuation_of(continuation), Some(&store));
+    eprintln!(
+        "sweeping {} over {} values from {from} to {to}",
+        param.label(),
+        values.len()
+    );
+    let d = sweep(
+        &study,
+        &param,
+        &values,
+        continuation_of(continuation),
+        Some(&store),
+    );
     let summary = write_bifurcation(&mut out, &name, &param, &d, &[0, 6, 4], &study)?;
-    out.manifest("bifurcation", &text, json!([summary.clone()]), clock.elapsed().as_secs_f64())?;
+    out.manifest(
+        "bifurcation",
+        &text,
+        json!([summary.clone()]),
+        clock.elapsed().as_secs_f64(),
+    )?;
     if args.json {
         print_json(&summary);
     }
@@ -378,9 +434,8 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
     }
     for a in &study.analyses {
         match a {
-            Analysis::Bifurcation { param, values, .. } | Analysis::Orbits { param, values, .. } => {
-                check_values(&study, param, values)?
-            }
+            Analysis::Bifurcation { param, values, .. }
+            | Analysis::Orbits { param, values, .. } => check_values(&study, param, values)?,
             Analysis::Simulate { .. } => {}
         }
     }
@@ -399,7 +454,9 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
                 eprintln!("{name}: {} over {} values", param.label(), values.len());
                 let store = store_for(&dir, name, resume)?;
                 let d = sweep(&study, param, values, *continuation, Some(&store));
-                results.push(write_bifurcation(&mut out, name, param, &d, signals, &study)?);
+                results.push(write_bifurcation(
+                    &mut out, name, param, &d, signals, &study,
+                )?);
             }
             Analysis::Orbits {
                 name,
@@ -408,7 +465,14 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
                 revolutions_shown,
             } => {
                 eprintln!("{name}: orbits at {} = {values:?}", param.short());
-                results.push(orbits(&mut out, name, &study, param, values, *revolutions_shown)?);
+                results.push(orbits(
+                    &mut out,
+                    name,
+                    &study,
+                    param,
+                    values,
+                    *revolutions_shown,
+                )?);
             }
             Analysis::Simulate { name, signals } => {
                 eprintln!("{name}: s = {}", study.speed_ratio);
@@ -431,7 +495,11 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
     if args.json {
         print_json(&json!({ "analyses": results, "out": dir.display().to_string() }));
     }
-    eprintln!("done in {:.1} s; results in {}", clock.elapsed().as_secs_f64(), dir.display());
+    eprintln!(
+        "done in {:.1} s; results in {}",
+        clock.elapsed().as_secs_f64(),
+        dir.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -480,7 +548,8 @@ fn orbits(
 
 /// `gearwhirl keys`: every study key with its default.
 pub fn keys() -> Result<ExitCode, Failure> {
-    let text = toml::to_string(&RawStudy::minimal()).map_err(|e| Failure::Compute(e.to_string()))?;
+    let text =
+        toml::to_string(&RawStudy::minimal()).map_err(|e| Failure::Compute(e.to_string()))?;
     println!("# Every key of a study file, with its default value (units in the key names).");
     println!("# [initial] takes state names: {}", STATE_NAMES.join(", "));
     println!("{text}");

@@ -9,7 +9,7 @@ use gearwhirl::integrate::observers::Recorder;
 use gearwhirl::model::water_gear_rotor::{STATES, STATE_NAMES};
 use gearwhirl_plot::{
     bifurcation_figure, bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure,
-    time_series_figure, write_figure, Figure, Format, OrbitBody, OrbitCase, Style,
+    time_series_figure, write_figure, ClassedPoint, Figure, Format, OrbitBody, OrbitCase, Style,
 };
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
@@ -52,13 +52,26 @@ pub fn spectra(series: &Recorder, signals: &[usize], dt: f64) -> Result<Vec<Spec
     signals
         .iter()
         .map(|&i| {
-            amplitude_spectrum(&series.column(i), dt, Window::Hann, TAU, "multiples of the spin frequency")
-                .map_err(|e| Failure::Compute(format!("spectrum of {}: {e}", STATE_NAMES[i])))
+            amplitude_spectrum(
+                &series.column(i),
+                dt,
+                Window::Hann,
+                TAU,
+                "multiples of the spin frequency",
+            )
+            .map_err(|e| Failure::Compute(format!("spectrum of {}: {e}", STATE_NAMES[i])))
         })
         .collect()
 }
 
-fn orbit_case(r: &Response<STATES>, series: &Recorder, xi: usize, yi: usize, revs: u32, spr: u32) -> OrbitCase {
+fn orbit_case(
+    r: &Response<STATES>,
+    series: &Recorder,
+    xi: usize,
+    yi: usize,
+    revs: u32,
+    spr: u32,
+) -> OrbitCase {
     let per_rev = (spr as usize / series.every as usize).max(1);
     let n = series.len();
     let keep = (revs as usize * per_rev).min(n);
@@ -108,10 +121,18 @@ pub fn simulation_figures(
         .iter()
         .map(|&i| {
             let c = series.column(i);
-            (label(i), (n - keep..n).map(|k| (series.times[k] / TAU, c[k])).collect())
+            (
+                label(i),
+                (n - keep..n)
+                    .map(|k| (series.times[k] / TAU, c[k]))
+                    .collect(),
+            )
         })
         .collect();
-    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
+        .iter()
+        .map(|(l, p)| (l.as_str(), p.clone()))
+        .collect();
     let mut fig = time_series_figure("revolutions τ/2π", &refs);
     fig.title = Some(format!("Time series, s = {}", study.speed_ratio));
     paths.extend(write(dir, &format!("{stem}-series"), &fig, study)?);
@@ -132,9 +153,15 @@ pub fn simulation_figures(
             (format!("|{}| / C", STATE_NAMES[i]), pts)
         })
         .collect();
-    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
+        .iter()
+        .map(|(l, p)| (l.as_str(), p.clone()))
+        .collect();
     let mut fig = spectrum_figure("frequency / spin frequency", &refs);
-    fig.title = Some(format!("Amplitude spectra (Hann window), s = {}", study.speed_ratio));
+    fig.title = Some(format!(
+        "Amplitude spectra (Hann window), s = {}",
+        study.speed_ratio
+    ));
     paths.extend(write(dir, &format!("{stem}-spectrum"), &fig, study)?);
     Ok(paths)
 }
@@ -151,7 +178,7 @@ pub fn bifurcation(
 ) -> Result<Vec<PathBuf>, Failure> {
     let xlabel = param.label();
     let mut fig = if d.continuation == Continuation::Both {
-        let panels: Vec<(String, Vec<(f64, f64, u8)>)> = signals
+        let panels: Vec<(String, Vec<ClassedPoint>)> = signals
             .iter()
             .map(|&i| {
                 let pts = d
@@ -166,7 +193,10 @@ pub fn bifurcation(
                 (label(i), pts)
             })
             .collect();
-        let refs: Vec<(&str, Vec<(f64, f64, u8)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+        let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
+            .iter()
+            .map(|(l, p)| (l.as_str(), p.clone()))
+            .collect();
         bifurcation_figure_classified(&xlabel, &refs, &["forward sweep", "backward sweep"])
     } else {
         let panels: Vec<(String, Vec<(f64, f64)>)> = signals
@@ -181,7 +211,10 @@ pub fn bifurcation(
                 (label(i), pts)
             })
             .collect();
-        let refs: Vec<(&str, Vec<(f64, f64)>)> = panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+        let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
+            .iter()
+            .map(|(l, p)| (l.as_str(), p.clone()))
+            .collect();
         bifurcation_figure(&xlabel, &refs)
     };
     let failed = d.failures();
@@ -221,7 +254,14 @@ pub fn orbits(
             (Some(series), true) => BODIES
                 .iter()
                 .map(|&(_, xi, yi, _, _)| {
-                    orbit_case(r, series, xi, yi, revolutions_shown, study.response.steps_per_revolution)
+                    orbit_case(
+                        r,
+                        series,
+                        xi,
+                        yi,
+                        revolutions_shown,
+                        study.response.steps_per_revolution,
+                    )
                 })
                 .collect(),
             _ => vec![OrbitCase::default(); BODIES.len()],

@@ -16,8 +16,12 @@ pub struct OutDir {
 impl OutDir {
     /// Creates the folder (only called after all input has been validated).
     pub fn create(dir: &Path) -> Result<OutDir, Failure> {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| Failure::Compute(format!("cannot create output folder {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Failure::Compute(format!(
+                "cannot create output folder {}: {e}",
+                dir.display()
+            ))
+        })?;
         Ok(OutDir {
             dir: dir.to_path_buf(),
             files: Vec::new(),
@@ -34,7 +38,12 @@ impl OutDir {
     }
 
     /// Writes a CSV table.
-    pub fn csv(&mut self, name: &str, header: &[&str], rows: &[Vec<f64>]) -> Result<PathBuf, Failure> {
+    pub fn csv(
+        &mut self,
+        name: &str,
+        header: &[&str],
+        rows: &[Vec<f64>],
+    ) -> Result<PathBuf, Failure> {
         let p = self.dir.join(name);
         write_csv(&p, header, rows).map_err(|e| Self::io_err(&p, e))?;
         self.record(&p);
@@ -42,7 +51,13 @@ impl OutDir {
     }
 
     /// Writes a 2-D NPY array.
-    pub fn npy(&mut self, name: &str, rows: usize, cols: usize, data: &[f64]) -> Result<PathBuf, Failure> {
+    pub fn npy(
+        &mut self,
+        name: &str,
+        rows: usize,
+        cols: usize,
+        data: &[f64],
+    ) -> Result<PathBuf, Failure> {
         let p = self.dir.join(name);
         write_npy(&p, rows, cols, data).map_err(|e| Self::io_err(&p, e))?;
         self.record(&p);
@@ -65,7 +80,13 @@ impl OutDir {
     }
 
     /// Writes manifest.json: version, command, inputs echoed, settings, timings, results.
-    pub fn manifest(&mut self, command: &str, study_toml: &str, results: Value, wall_seconds: f64) -> Result<(), Failure> {
+    pub fn manifest(
+        &mut self,
+        command: &str,
+        study_toml: &str,
+        results: Value,
+        wall_seconds: f64,
+    ) -> Result<(), Failure> {
         let files = self.files.clone();
         let m = json!({
             "gearwhirl_version": env!("CARGO_PKG_VERSION"),

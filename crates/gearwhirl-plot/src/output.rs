@@ -190,7 +190,8 @@ fn png_bytes(fig: &Figure, style: &Style, name: &Path) -> Result<Vec<u8>, PlotEr
         enc.add_text_chunk("Software".into(), "gearwhirl-plot".into())
             .map_err(enc_err)?;
         if let Some(t) = &fig.title {
-            enc.add_text_chunk("Title".into(), t.clone())
+            // iTXt is UTF-8; tEXt must be Latin-1, which titles with ω, ξ, τ are not.
+            enc.add_itxt_chunk("Title".into(), t.clone())
                 .map_err(enc_err)?;
         }
         let mut writer = enc.write_header().map_err(enc_err)?;

@@ -571,3 +571,20 @@ fn million_point_time_series_is_fast_and_small() {
     let len = fs::metadata(&svg).unwrap().len();
     assert!(len < 3_000_000, "SVG of {len} bytes");
 }
+
+/// Regression: a title with characters outside Latin-1 (ω, ξ, τ) must not break the PNG
+/// metadata (it is stored as UTF-8 iTXt), and the title appears in the SVG.
+#[test]
+fn non_latin1_title_writes_png_and_svg() {
+    let dir = temp_dir("unicode-title");
+    let mut fig = bifurcation_figure(
+        "speed ratio s = ω/ω_n",
+        &[("x_b / C", vec![(0.1, 0.2), (0.3, 0.4)])],
+    );
+    fig.title = Some("Bifurcation over ξ_r at τ = 2πn".into());
+    let style = Style::for_figure(&fig);
+    let paths = write_figure(&fig, &dir.join("uni"), Format::BOTH, &style).unwrap();
+    assert_eq!(paths.len(), 2);
+    check_png(&paths[0], &style);
+    check_svg(&paths[1], &style, &["ξ_r", "ω/ω_n"]);
+}

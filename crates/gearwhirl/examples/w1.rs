@@ -1,4 +1,5 @@
-//! W1 workload: one seed-000 point, plain RK4, 900 revolutions; prints x_b at revs 801..900.
+//! W1 workload (used by `scripts/bench-w1.sh`): one seed-000 point, plain RK4 at Δτ = π/300,
+//! 900 revolutions; prints x_b at revolutions 801..900 like the C yardstick.
 use gearwhirl::integrate::observers::Stroboscopic;
 use gearwhirl::integrate::rk4::{integrate_grid, Rk4Config, Rk4Mode};
 use gearwhirl::model::water_gear_rotor::{Options, Parameters, WaterGearRotor};

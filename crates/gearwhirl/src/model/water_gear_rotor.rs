@@ -737,9 +737,7 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
         let dld = (z[X_R + V] - z[X_G + V]) * self.nx + (z[Y_R + V] - z[Y_G + V]) * self.ny + vq
             - u.error_rate;
         let fm = self.cm1 * u.mesh_factor * self.dead_zone(dl) + self.cm2 * dld;
-        for i in 0..V {
-            o[i] = z[i + V];
-        }
+        o[..V].copy_from_slice(&z[V..2 * V]);
         let (vxb, vyb) = (z[X_B + V], z[Y_B + V]);
         let (xb, yb) = (z[X_B], z[Y_B]);
         o[X_B + V] = -self.cb1 * vxb
