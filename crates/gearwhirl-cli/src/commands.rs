@@ -8,7 +8,9 @@ use gearwhirl::analysis::bifurcation::{
 };
 use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
 use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
-use gearwhirl::model::water_gear_rotor::{WaterGearRotor, STATES, STATE_NAMES};
+use gearwhirl::model::water_gear_rotor::WaterGearRotor;
+use gearwhirl::model::water_gear_rotor_extended::{WaterGearRotorExtended, EXTENDED_STATES};
+use gearwhirl::model::RotorModel;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -86,7 +88,11 @@ fn poincare_json(section: &[Vec<f64>]) -> Value {
     Value::Object(m)
 }
 
-fn response_summary(model: &WaterGearRotor, r: &Response<STATES>, tolerance: f64) -> Value {
+fn response_summary<M: RotorModel<N>, const N: usize>(
+    model: &M,
+    r: &Response<N>,
+    tolerance: f64,
+) -> Value {
     let ok = r.report.status.is_ok();
     let section: Vec<Vec<f64>> = if ok {
         r.section.points.iter().map(|p| p.to_vec()).collect()
@@ -102,6 +108,7 @@ fn response_summary(model: &WaterGearRotor, r: &Response<STATES>, tolerance: f64
         "spin_rad_s": g.spin_rad_s,
         "reynolds": g.reynolds,
         "turbulence_factor": g.turbulence_factor,
+        "model_states": N,
         "poincare_unit": "radial clearance C",
         "poincare": poincare_json(&section),
         "revolutions": r.report.t / std::f64::consts::TAU,
@@ -129,31 +136,60 @@ fn default_out(args: &StudyArgs, stem: &str) -> PathBuf {
     })
 }
 
+/// Calls `$f::<Model, N>(args…)` with the 9-DOF or the 15-DOF model, as the study asks.
+macro_rules! with_model {
+    ($study:expr, $f:ident ( $($arg:expr),* )) => {
+        if $study.is_extended() {
+            $f::<WaterGearRotorExtended, EXTENDED_STATES>($($arg),*)
+        } else {
+            $f::<WaterGearRotor, { gearwhirl::model::water_gear_rotor::STATES }>($($arg),*)
+        }
+    };
+}
+
+/// Indices of named states in a model's state vector (names were validated with the study).
+fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec<usize> {
+    names
+        .iter()
+        .filter_map(|n| M::state_names().iter().position(|s| s == n))
+        .collect()
+}
+
 /// `gearwhirl simulate`.
 pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
-    let clock = Instant::now();
     let (study, text) = load(args)?;
-    let model = study.model()?;
-    let x0 = study.initial_state(&model);
+    with_model!(study, simulate_with(args, &study, &text))
+}
+
+fn simulate_with<M: RotorModel<N>, const N: usize>(
+    args: &StudyArgs,
+    study: &Study,
+    text: &str,
+) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
+    let model: M = study.build()?;
+    let x0 = study.initial_state_of(&model);
     let mut settings = study.response;
     settings.record_series = args.out.is_some();
     eprintln!(
-        "simulating s = {} ({} + {} revolutions, {} steps per revolution)",
+        "simulating s = {} ({} + {} revolutions, {} steps per revolution, {} states)",
         study.speed_ratio,
         settings.transient_revolutions,
         settings.recorded_revolutions,
-        settings.steps_per_revolution
+        settings.steps_per_revolution,
+        N
     );
     let r = run_response(&model, x0, &settings);
     let mut summary = response_summary(&model, &r, study.tolerance);
     if let Some(dir) = &args.out {
         if r.report.status.is_ok() {
             let mut out = OutDir::create(dir)?;
-            write_simulation(&mut out, "simulate", &study, &r, &[0, 6, 4])?;
+            let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+            write_simulation::<M, N>(&mut out, "simulate", study, &r, &signals)?;
             summary["files"] = json!(out.files.clone());
             out.manifest(
                 "simulate",
-                &text,
+                text,
                 summary.clone(),
                 clock.elapsed().as_secs_f64(),
             )?;
@@ -171,15 +207,16 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
 }
 
 /// Writes a simulation's section, series, spectra and figures.
-fn write_simulation(
+fn write_simulation<M: RotorModel<N>, const N: usize>(
     out: &mut OutDir,
     stem: &str,
     study: &Study,
-    r: &Response<STATES>,
+    r: &Response<N>,
     spectrum_signals: &[usize],
 ) -> Result<(), Failure> {
+    let names = M::state_names();
     let mut header = vec!["tau"];
-    header.extend(STATE_NAMES);
+    header.extend(names.iter());
     let rows: Vec<Vec<f64>> = r
         .section
         .points
@@ -190,23 +227,23 @@ fn write_simulation(
     out.csv(&format!("{stem}-poincare.csv"), &header, &rows)?;
     if let Some(series) = &r.series {
         let n = series.len();
-        let mut data = Vec::with_capacity(n * (STATES + 1));
+        let mut data = Vec::with_capacity(n * (N + 1));
         for (k, &t) in series.times.iter().enumerate() {
             data.push(t);
-            data.extend_from_slice(&series.data[k * STATES..(k + 1) * STATES]);
+            data.extend_from_slice(&series.data[k * N..(k + 1) * N]);
         }
-        out.npy(&format!("{stem}-series.npy"), n, STATES + 1, &data)?;
+        out.npy(&format!("{stem}-series.npy"), n, N + 1, &data)?;
         out.text(
             &format!("{stem}-series.columns.txt"),
             &format!("{}\n", header.join(",")),
         )?;
         let dt = study.response.step() * series.every as f64;
-        let spectra = figures::spectra(series, spectrum_signals, dt)?;
+        let spectra = figures::spectra(series, spectrum_signals, names, dt)?;
         let mut cols = vec!["frequency_per_spin".to_string()];
         cols.extend(
             spectrum_signals
                 .iter()
-                .map(|&i| format!("amplitude_{}", STATE_NAMES[i])),
+                .map(|&i| format!("amplitude_{}", names[i])),
         );
         let cols_ref: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
         let nf = spectra.first().map(|s| s.frequency.len()).unwrap_or(0);
@@ -225,6 +262,7 @@ fn write_simulation(
             r,
             series,
             spectrum_signals,
+            names,
             &spectra,
         )?;
         out.figures(&paths);
@@ -242,7 +280,7 @@ fn continuation_of(c: ContinuationArg) -> Continuation {
 }
 
 /// Runs a sweep of `param` with the study as base, with progress and optional resume.
-fn sweep(
+fn sweep<M: RotorModel<N>, const N: usize>(
     study: &Study,
     param: &SweepParameter,
     values: &[f64],
@@ -256,10 +294,10 @@ fn sweep(
     };
     let bar = progress::bar((values.len() * branches) as u64, "sweep");
     let tick = |_: &SweepPoint| bar.inc(1);
-    let build = |v: f64| -> Result<(WaterGearRotor, [f64; STATES]), String> {
+    let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study.at(param, v).map_err(|e| e.to_string())?;
-        let m = s.model().map_err(|e| e.to_string())?;
-        let x0 = s.initial_state(&m);
+        let m: M = s.build().map_err(|e| e.to_string())?;
+        let x0 = s.initial_state_of(&m);
         Ok((m, x0))
     };
     let opts = SweepOptions {
@@ -299,7 +337,7 @@ fn point_json(p: &SweepPoint, file: Option<&str>) -> Value {
 }
 
 /// Writes a bifurcation diagram's data and figures; returns its JSON summary.
-fn write_bifurcation(
+fn write_bifurcation<M: RotorModel<N>, const N: usize>(
     out: &mut OutDir,
     name: &str,
     param: &SweepParameter,
@@ -307,8 +345,9 @@ fn write_bifurcation(
     signals: &[usize],
     study: &Study,
 ) -> Result<Value, Failure> {
+    let names = M::state_names();
     let mut header = vec!["value", "branch", "point", "revolution"];
-    header.extend(STATE_NAMES);
+    header.extend(names.iter());
     let mut rows = Vec::new();
     for p in &d.points {
         let branch = match p.branch.name() {
@@ -350,7 +389,7 @@ fn write_bifurcation(
             status_rows.join("\n")
         ),
     )?;
-    let paths = figures::bifurcation(&out.dir, name, param, d, signals, study)?;
+    let paths = figures::bifurcation(&out.dir, name, param, d, signals, names, study)?;
     out.figures(&paths);
     Ok(json!({
         "kind": "bifurcation",
@@ -382,31 +421,44 @@ pub fn bifurcation(
     continuation: ContinuationArg,
     resume: bool,
 ) -> Result<ExitCode, Failure> {
-    let clock = Instant::now();
     let (study, text) = load(args)?;
     let param = SweepParameter::parse(param)?;
     let values = sweep_values("--", from, to, steps)?;
     check_values(&study, &param, &values)?;
+    let c = continuation_of(continuation);
+    with_model!(
+        study,
+        bifurcation_with(args, &study, &text, &param, &values, c, resume)
+    )
+}
+
+fn bifurcation_with<M: RotorModel<N>, const N: usize>(
+    args: &StudyArgs,
+    study: &Study,
+    text: &str,
+    param: &SweepParameter,
+    values: &[f64],
+    continuation: Continuation,
+    resume: bool,
+) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
     let dir = default_out(args, "bifurcation");
     let mut out = OutDir::create(&dir)?;
     let name = format!("bifurcation-{}", param.short());
     let store = store_for(&dir, &name, resume)?;
     eprintln!(
-        "sweeping {} over {} values from {from} to {to}",
+        "sweeping {} over {} values from {} to {}",
         param.label(),
-        values.len()
+        values.len(),
+        values[0],
+        values[values.len() - 1]
     );
-    let d = sweep(
-        &study,
-        &param,
-        &values,
-        continuation_of(continuation),
-        Some(&store),
-    );
-    let summary = write_bifurcation(&mut out, &name, &param, &d, &[0, 6, 4], &study)?;
+    let d = sweep::<M, N>(study, param, values, continuation, Some(&store));
+    let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+    let summary = write_bifurcation::<M, N>(&mut out, &name, param, &d, &signals, study)?;
     out.manifest(
         "bifurcation",
-        &text,
+        text,
         json!([summary.clone()]),
         clock.elapsed().as_secs_f64(),
     )?;
@@ -424,7 +476,6 @@ pub fn bifurcation(
 
 /// `gearwhirl run`.
 pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
-    let clock = Instant::now();
     if args.study.is_none() {
         return Err(Failure::Input("`run` needs a study file".into()));
     }
@@ -439,6 +490,16 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
             Analysis::Simulate { .. } => {}
         }
     }
+    with_model!(study, run_with(args, &study, &text, resume))
+}
+
+fn run_with<M: RotorModel<N>, const N: usize>(
+    args: &StudyArgs,
+    study: &Study,
+    text: &str,
+    resume: bool,
+) -> Result<ExitCode, Failure> {
+    let clock = Instant::now();
     let dir = default_out(args, "run");
     let mut out = OutDir::create(&dir)?;
     let mut results = Vec::new();
@@ -453,9 +514,10 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
             } => {
                 eprintln!("{name}: {} over {} values", param.label(), values.len());
                 let store = store_for(&dir, name, resume)?;
-                let d = sweep(&study, param, values, *continuation, Some(&store));
-                results.push(write_bifurcation(
-                    &mut out, name, param, &d, signals, &study,
+                let d = sweep::<M, N>(study, param, values, *continuation, Some(&store));
+                let signals = indices::<M, N>(signals);
+                results.push(write_bifurcation::<M, N>(
+                    &mut out, name, param, &d, &signals, study,
                 )?);
             }
             Analysis::Orbits {
@@ -465,10 +527,10 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
                 revolutions_shown,
             } => {
                 eprintln!("{name}: orbits at {} = {values:?}", param.short());
-                results.push(orbits(
+                results.push(orbits::<M, N>(
                     &mut out,
                     name,
-                    &study,
+                    study,
                     param,
                     values,
                     *revolutions_shown,
@@ -476,13 +538,13 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
             }
             Analysis::Simulate { name, signals } => {
                 eprintln!("{name}: s = {}", study.speed_ratio);
-                let model = study.model()?;
+                let model: M = study.build()?;
                 let mut settings = study.response;
                 settings.record_series = true;
-                let r = run_response(&model, study.initial_state(&model), &settings);
+                let r = run_response(&model, study.initial_state_of(&model), &settings);
                 let mut summary = response_summary(&model, &r, study.tolerance);
                 if r.report.status.is_ok() {
-                    write_simulation(&mut out, name, &study, &r, signals)?;
+                    write_simulation::<M, N>(&mut out, name, study, &r, &indices::<M, N>(signals))?;
                 }
                 summary["kind"] = json!("simulate");
                 summary["name"] = json!(name);
@@ -491,7 +553,7 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
         }
     }
     let results = Value::Array(results);
-    out.manifest("run", &text, results.clone(), clock.elapsed().as_secs_f64())?;
+    out.manifest("run", text, results.clone(), clock.elapsed().as_secs_f64())?;
     if args.json {
         print_json(&json!({ "analyses": results, "out": dir.display().to_string() }));
     }
@@ -504,7 +566,7 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
 }
 
 /// Orbit/Poincaré panels at a list of values (run in parallel, collected in order).
-fn orbits(
+fn orbits<M: RotorModel<N>, const N: usize>(
     out: &mut OutDir,
     name: &str,
     study: &Study,
@@ -514,14 +576,14 @@ fn orbits(
 ) -> Result<Value, Failure> {
     use rayon::prelude::*;
     let bar = progress::bar(values.len() as u64, "orbits");
-    let runs: Vec<Result<(Study, Response<STATES>), Failure>> = values
+    let runs: Vec<Result<(Study, Response<N>), Failure>> = values
         .par_iter()
         .map(|&v| {
             let s = study.at(param, v)?;
-            let m = s.model()?;
+            let m: M = s.build()?;
             let mut settings: ResponseSettings = s.response;
             settings.record_series = true;
-            let r = run_response(&m, s.initial_state(&m), &settings);
+            let r = run_response(&m, s.initial_state_of(&m), &settings);
             bar.inc(1);
             Ok((s, r))
         })
@@ -531,13 +593,14 @@ fn orbits(
     let mut summaries = Vec::new();
     for (v, run) in values.iter().zip(runs) {
         let (s, r) = run?;
-        let model = s.model()?;
+        let model: M = s.build()?;
         let mut summary = response_summary(&model, &r, s.tolerance);
         summary["value"] = json!(v);
         summaries.push(summary);
         if r.report.status.is_ok() {
             let stem = format!("{name}-{}{}", param.short(), v);
-            write_simulation(out, &stem, &s, &r, &[0, 6, 4])?;
+            let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+            write_simulation::<M, N>(out, &stem, &s, &r, &signals)?;
         }
         cases.push((*v, r));
     }
@@ -551,7 +614,10 @@ pub fn keys() -> Result<ExitCode, Failure> {
     let text =
         toml::to_string(&RawStudy::minimal()).map_err(|e| Failure::Compute(e.to_string()))?;
     println!("# Every key of a study file, with its default value (units in the key names).");
-    println!("# [initial] takes state names: {}", STATE_NAMES.join(", "));
+    println!(
+        "# [initial] takes state names: {}",
+        gearwhirl::model::water_gear_rotor_extended::EXTENDED_STATE_NAMES.join(", ")
+    );
     println!("{text}");
     Ok(ExitCode::SUCCESS)
 }

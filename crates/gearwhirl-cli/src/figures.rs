@@ -6,7 +6,6 @@ use gearwhirl::analysis::response::Response;
 use gearwhirl::analysis::spectrum::{amplitude_spectrum, Spectrum, Window};
 use gearwhirl::config::{FigureFormat, Study, SweepParameter};
 use gearwhirl::integrate::observers::Recorder;
-use gearwhirl::model::water_gear_rotor::{STATES, STATE_NAMES};
 use gearwhirl_plot::{
     bifurcation_figure, bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure,
     time_series_figure, write_figure, ClassedPoint, Figure, Format, OrbitBody, OrbitCase, Style,
@@ -42,13 +41,18 @@ fn write(dir: &Path, stem: &str, fig: &Figure, study: &Study) -> Result<Vec<Path
         .map_err(|e| Failure::Compute(format!("figure {stem}: {e}")))
 }
 
-fn label(i: usize) -> String {
-    format!("{} / C", STATE_NAMES[i])
+fn label(names: &[&str], i: usize) -> String {
+    format!("{} / C", names[i])
 }
 
 /// Hann-windowed amplitude spectra of recorded signals, frequency in multiples of the spin
 /// frequency (τ = ωt, so f/f_spin = 2π·k/(NΔτ)).
-pub fn spectra(series: &Recorder, signals: &[usize], dt: f64) -> Result<Vec<Spectrum>, Failure> {
+pub fn spectra(
+    series: &Recorder,
+    signals: &[usize],
+    names: &[&str],
+    dt: f64,
+) -> Result<Vec<Spectrum>, Failure> {
     signals
         .iter()
         .map(|&i| {
@@ -59,13 +63,13 @@ pub fn spectra(series: &Recorder, signals: &[usize], dt: f64) -> Result<Vec<Spec
                 TAU,
                 "multiples of the spin frequency",
             )
-            .map_err(|e| Failure::Compute(format!("spectrum of {}: {e}", STATE_NAMES[i])))
+            .map_err(|e| Failure::Compute(format!("spectrum of {}: {e}", names[i])))
         })
         .collect()
 }
 
-fn orbit_case(
-    r: &Response<STATES>,
+fn orbit_case<const N: usize>(
+    r: &Response<N>,
     series: &Recorder,
     xi: usize,
     yi: usize,
@@ -83,13 +87,14 @@ fn orbit_case(
 }
 
 /// Orbits with section points, time series and spectra of one simulation.
-pub fn simulation_figures(
+pub fn simulation_figures<const N: usize>(
     dir: &Path,
     stem: &str,
     study: &Study,
-    r: &Response<STATES>,
+    r: &Response<N>,
     series: &Recorder,
     signals: &[usize],
+    names: &[&str],
     spectra: &[Spectrum],
 ) -> Result<Vec<PathBuf>, Failure> {
     let spr = study.response.steps_per_revolution;
@@ -122,7 +127,7 @@ pub fn simulation_figures(
         .map(|&i| {
             let c = series.column(i);
             (
-                label(i),
+                label(names, i),
                 (n - keep..n)
                     .map(|k| (series.times[k] / TAU, c[k]))
                     .collect(),
@@ -150,7 +155,7 @@ pub fn simulation_figures(
                 .filter(|(f, _)| **f <= fmax && **f > 0.0)
                 .map(|(&f, &a)| (f, a))
                 .collect();
-            (format!("|{}| / C", STATE_NAMES[i]), pts)
+            (format!("|{}| / C", names[i]), pts)
         })
         .collect();
     let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
@@ -174,6 +179,7 @@ pub fn bifurcation(
     param: &SweepParameter,
     d: &BifurcationDiagram,
     signals: &[usize],
+    names: &[&str],
     study: &Study,
 ) -> Result<Vec<PathBuf>, Failure> {
     let xlabel = param.label();
@@ -190,7 +196,7 @@ pub fn bifurcation(
                         p.section.iter().map(move |s| (p.value, s[i], class))
                     })
                     .collect();
-                (label(i), pts)
+                (label(names, i), pts)
             })
             .collect();
         let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
@@ -208,7 +214,7 @@ pub fn bifurcation(
                     .filter(|p| p.status.is_ok())
                     .flat_map(|p| p.section.iter().map(move |s| (p.value, s[i])))
                     .collect();
-                (label(i), pts)
+                (label(names, i), pts)
             })
             .collect();
         let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
@@ -231,11 +237,11 @@ pub fn bifurcation(
 }
 
 /// A grid of orbit/Poincaré panels: one row per parameter value, one column per body.
-pub fn orbits(
+pub fn orbits<const N: usize>(
     dir: &Path,
     name: &str,
     param: &SweepParameter,
-    cases: &[(f64, Response<STATES>)],
+    cases: &[(f64, Response<N>)],
     revolutions_shown: u32,
     study: &Study,
 ) -> Result<Vec<PathBuf>, Failure> {

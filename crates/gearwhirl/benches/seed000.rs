@@ -10,6 +10,8 @@
 //!
 //! Run: `cargo bench -p gearwhirl --bench seed000`.
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented public function.
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearwhirl::analysis::bifurcation::{linspace, run_sweep, Continuation, SweepOptions};
 use gearwhirl::analysis::response::{run_response, ResponseSettings};

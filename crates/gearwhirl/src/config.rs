@@ -31,6 +31,10 @@ use crate::model::water_gear_rotor::{
     LineOfAction, MeshStiffness, NaturalFrequency, Options, Parameters, Torsion, WaterGearRotor,
     STATES, STATE_NAMES,
 };
+use crate::model::water_gear_rotor_extended::{
+    ExtendedVariants, WaterGearRotorExtended, EXTENDED_STATE_NAMES,
+};
+use crate::model::RotorModel;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -174,6 +178,32 @@ pub struct RawModel {
     pub natural_frequency: NaturalFrequencyName,
     /// Film eccentricity ratio at which a run is stopped as diverged (film closed).
     pub eccentricity_limit: f64,
+    /// Variant V2: `on-disc` (default, the pinion is the rotor disc) or `separate` (a pinion
+    /// body joined to the disc by `pinion_joint_*`).
+    pub pinion: PinionName,
+    /// Variant V3: `symmetric` (default, one bearing station simulated) or `two` (two housings,
+    /// the second with the `housing2_*` / `suspension2_*` parameters).
+    pub stations: StationsName,
+}
+
+/// Pinion variants (V2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PinionName {
+    /// The pinion is part of the rotor disc (default).
+    OnDisc,
+    /// Variant V2: a separate pinion body.
+    Separate,
+}
+
+/// Bearing-station variants (V3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StationsName {
+    /// Symmetric rotor, one station simulated (default).
+    Symmetric,
+    /// Variant V3: two housings with their own suspensions.
+    Two,
 }
 
 impl Default for RawModel {
@@ -191,6 +221,8 @@ impl Default for RawModel {
             backlash: true,
             natural_frequency: NaturalFrequencyName::Shaft,
             eccentricity_limit: 0.9999,
+            pinion: PinionName::OnDisc,
+            stations: StationsName::Symmetric,
         }
     }
 }
@@ -336,8 +368,8 @@ pub enum Analysis {
         values: Vec<f64>,
         /// Continuation.
         continuation: Continuation,
-        /// Section signals (state indices).
-        signals: Vec<usize>,
+        /// Section signals (state names).
+        signals: Vec<String>,
     },
     /// Orbit/Poincaré panels.
     Orbits {
@@ -354,8 +386,8 @@ pub enum Analysis {
     Simulate {
         /// File stem.
         name: String,
-        /// Spectrum signals (state indices).
-        signals: Vec<usize>,
+        /// Spectrum signals (state names).
+        signals: Vec<String>,
     },
 }
 
@@ -370,8 +402,10 @@ pub struct Study {
     pub options: Options,
     /// Speed ratio of the operating point.
     pub speed_ratio: f64,
-    /// Initial-state overrides by index.
-    pub initial: Vec<(usize, f64)>,
+    /// Variants V2/V3 (any on selects the 15-DOF model).
+    pub variants: ExtendedVariants,
+    /// Initial-state overrides by state name.
+    pub initial: Vec<(String, f64)>,
     /// Integration and recording settings.
     pub response: ResponseSettings,
     /// Local-error tolerance (also the reliability level of plain runs).
@@ -526,7 +560,7 @@ impl RawStudy {
             let optional = matches!(key.as_str(), "title" | "model.transition_reynolds")
                 || key
                     .strip_prefix("initial.")
-                    .is_some_and(|n| STATE_NAMES.contains(&n));
+                    .is_some_and(|n| EXTENDED_STATE_NAMES.contains(&n));
             if !exists && !optional {
                 return Err(InputError::UnknownKey {
                     key: key.clone(),
@@ -643,16 +677,28 @@ impl RawStudy {
         };
         options.validate("model.")?;
 
+        let variants = ExtendedVariants {
+            separate_pinion: m.pinion == PinionName::Separate,
+            two_stations: m.stations == StationsName::Two,
+        };
+        let names: &[&str] = if variants.separate_pinion || variants.two_stations {
+            &EXTENDED_STATE_NAMES
+        } else {
+            &STATE_NAMES
+        };
         let mut initial = Vec::new();
         for (name, &v) in &self.initial {
-            let Some(i) = STATE_NAMES.iter().position(|n| n == name) else {
+            if !names.contains(&name.as_str()) {
                 return Err(InputError::UnknownKey {
                     key: format!("initial.{name}"),
-                    hint: Some(format!("state names are {}", STATE_NAMES.join(", "))),
+                    hint: Some(format!(
+                        "state names of this model are {}",
+                        names.join(", ")
+                    )),
                 });
-            };
+            }
             require_finite(&format!("initial.{name}"), v)?;
-            initial.push((i, v));
+            initial.push((name.clone(), v));
         }
 
         let it = &self.integration;
@@ -701,25 +747,19 @@ impl RawStudy {
             });
         }
 
-        let signal_indices = |field: &str, names: &[String]| -> Result<Vec<usize>, InputError> {
-            if names.is_empty() {
+        let signal_indices = |field: &str, list: &[String]| -> Result<Vec<String>, InputError> {
+            if list.is_empty() {
                 return Err(InputError::invalid(field, "at least one signal is needed"));
             }
-            names
-                .iter()
-                .map(|n| {
-                    STATE_NAMES
-                        .iter()
-                        .position(|s| s == n)
-                        .ok_or_else(|| InputError::UnknownKey {
-                            key: format!("{field}: {n}"),
-                            hint: Some(format!(
-                                "signals are state names: {}",
-                                STATE_NAMES.join(", ")
-                            )),
-                        })
-                })
-                .collect()
+            for n in list {
+                if !names.contains(&n.as_str()) {
+                    return Err(InputError::UnknownKey {
+                        key: format!("{field}: {n}"),
+                        hint: Some(format!("signals are state names: {}", names.join(", "))),
+                    });
+                }
+            }
+            Ok(list.to_vec())
         };
         let mut analyses = Vec::new();
         for (k, a) in self.analysis.iter().enumerate() {
@@ -783,16 +823,21 @@ impl RawStudy {
             parameters: self.parameters.clone(),
             options,
             speed_ratio: m.speed_ratio,
+            variants,
             initial,
             response,
             tolerance: it.tolerance,
             formats,
             analyses,
         };
-        // The initial state must be inside the clearance.
-        let model = study.model()?;
-        let x0 = study.initial_state(&model);
-        let e = WaterGearRotor::eccentricity_ratio(&x0);
+        // The initial state must be inside the clearance (every film of the chosen model).
+        let e = if study.is_extended() {
+            let m: WaterGearRotorExtended = study.build()?;
+            WaterGearRotorExtended::max_eccentricity(&study.initial_state_of(&m))
+        } else {
+            let m: WaterGearRotor = study.build()?;
+            WaterGearRotor::max_eccentricity(&study.initial_state_of(&m))
+        };
         if e >= 1.0 {
             return Err(InputError::range(
                 "initial (film eccentricity |(x_j - x_b, y_j - y_b)|)",
@@ -833,16 +878,38 @@ impl Study {
             .validate()
     }
 
-    /// The model at the study's operating point.
+    /// `true` when a V2/V3 variant is on, so the 15-DOF model is used.
+    pub fn is_extended(&self) -> bool {
+        self.variants.separate_pinion || self.variants.two_stations
+    }
+
+    /// The 9-DOF model at the study's operating point (ignores V2/V3; see [`Study::build`]).
     pub fn model(&self) -> Result<WaterGearRotor, InputError> {
         WaterGearRotor::new(&self.parameters, &self.options, self.speed_ratio)
     }
 
-    /// The initial state: the model's default with the study's overrides.
+    /// The model of type `M` at the study's operating point.
+    pub fn build<M: RotorModel<N>, const N: usize>(&self) -> Result<M, InputError> {
+        M::build(
+            &self.parameters,
+            &self.options,
+            self.variants,
+            self.speed_ratio,
+        )
+    }
+
+    /// The initial state of the 9-DOF model.
     pub fn initial_state(&self, model: &WaterGearRotor) -> [f64; STATES] {
+        self.initial_state_of(model)
+    }
+
+    /// The initial state: the model's default with the study's overrides (by name).
+    pub fn initial_state_of<M: RotorModel<N>, const N: usize>(&self, model: &M) -> [f64; N] {
         let mut x = model.default_initial_state();
-        for &(i, v) in &self.initial {
-            x[i] = v;
+        for (name, v) in &self.initial {
+            if let Some(i) = M::state_names().iter().position(|n| n == name) {
+                x[i] = *v;
+            }
         }
         x
     }
