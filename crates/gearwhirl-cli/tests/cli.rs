@@ -1,0 +1,336 @@
+//! End-to-end tests of the `gearwhirl` binary: exit codes, JSON keys, no output on bad input,
+//! divergence reporting, and resume after a kill.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gearwhirl"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gearwhirl-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+/// A few cheap revolutions so that each test takes well under a second per point.
+const FAST: [&str; 4] = [
+    "--set",
+    "integration.transient_revolutions=20",
+    "--set",
+    "integration.recorded_revolutions=5",
+];
+
+/// Every bad input exits with 2, names the field and writes no output folder.
+#[test]
+fn bad_input_exits_2_names_the_field_and_writes_nothing() {
+    let cases: [(&[&str], &str); 8] = [
+        (
+            &["--set", "parameters.radial_clearance_m=-1e-4"],
+            "parameters.radial_clearance_m",
+        ),
+        (
+            &["--set", "parameters.rotor_mass_kg=0"],
+            "parameters.rotor_mass_kg",
+        ),
+        (
+            &["--set", "parameters.bearing_length_m=nan"],
+            "parameters.bearing_length_m",
+        ),
+        (&["--set", "initial.y_j=-1.1"], "initial"),
+        (&["--set", "model.no_such_key=1"], "model.no_such_key"),
+        (
+            &["--set", "integration.steps_per_revolution=0"],
+            "integration.steps_per_revolution",
+        ),
+        (&["--set", "model.film_law=finite"], "unknown variant"),
+        (&["--preset", "pump"], "pump"),
+    ];
+    for (args, needle) in cases {
+        let out = tmp("bad");
+        let mut a = vec!["simulate", "--out", out.to_str().unwrap()];
+        a.extend_from_slice(args);
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "nothing on stdout for bad input");
+        assert!(!out.exists(), "no output folder for bad input {args:?}");
+    }
+    // Sweep-range errors: inverted range and zero steps.
+    for (args, needle) in [
+        (["--from", "2", "--to", "1", "--steps", "5"], "--to"),
+        (["--from", "1", "--to", "2", "--steps", "0"], "--steps"),
+    ] {
+        let out = tmp("badsweep");
+        let mut a = vec![
+            "bifurcation",
+            "--param",
+            "s",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend_from_slice(&args);
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(needle));
+        assert!(!out.exists());
+    }
+    // A sweep value that makes the study invalid is caught before any work.
+    let out = tmp("badvalue");
+    let o = run(&[
+        "bifurcation",
+        "--param",
+        "radial_clearance_m",
+        "--from",
+        "-1",
+        "--to",
+        "1",
+        "--steps",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+    // An unknown study-file key.
+    let dir = tmp("badfile");
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("s.toml");
+    std::fs::write(
+        &f,
+        "preset = \"water-gear-rotor\"\n[integration]\nsteps = 3\n",
+    )
+    .unwrap();
+    let o = run(&["simulate", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown field `steps`"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `simulate --json` prints one JSON object with `status` and the six Poincaré series in
+/// units of C; a period-1 point (s = 1.0) has identical section points to 1e-9.
+#[test]
+fn simulate_json_has_status_and_poincare() {
+    let mut a = vec!["simulate", "--json", "--set", "model.speed_ratio=1.0"];
+    a.extend_from_slice(&[
+        "--set",
+        "integration.transient_revolutions=300",
+        "--set",
+        "integration.recorded_revolutions=10",
+    ]);
+    let o = run(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).expect("one JSON object on stdout");
+    assert_eq!(v["status"], "ok");
+    for k in ["x_b", "y_b", "x_g", "y_g", "x_r", "y_r"] {
+        let s = v["poincare"][k].as_array().unwrap();
+        assert_eq!(s.len(), 10, "{k}");
+        let first = s[0].as_f64().unwrap();
+        for p in s {
+            assert!(
+                (p.as_f64().unwrap() - first).abs() < 1e-9,
+                "{k} is period-1 at s = 1"
+            );
+        }
+    }
+}
+
+/// A run that blows up is reported as diverged (exit 1), with no section numbers and no
+/// files: plain RK4 at 20 steps per revolution and s = 0.2 is far beyond its stability limit
+/// for the squeeze-film damping (spec §7.2).
+#[test]
+fn divergence_is_reported_not_written() {
+    let out = tmp("diverge");
+    let mut a = vec!["simulate", "--json", "--out", out.to_str().unwrap()];
+    a.extend_from_slice(&FAST);
+    a.extend_from_slice(&[
+        "--set",
+        "integration.method=rk4-plain",
+        "--set",
+        "integration.steps_per_revolution=20",
+        "--set",
+        "model.speed_ratio=0.2",
+    ]);
+    let o = run(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["status"], "diverged");
+    assert!(v["status_detail"]
+        .as_str()
+        .unwrap()
+        .contains("diverged at t"));
+    assert_eq!(v["poincare"]["x_b"].as_array().unwrap().len(), 0);
+    assert!(!out.exists(), "no data files for a diverged run");
+}
+
+fn csv_of(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("bifurcation-s.csv")).unwrap()
+}
+
+/// A sweep killed part-way and resumed with `--resume` gives the same data as an
+/// uninterrupted sweep (byte for byte), and `bifurcation --json` lists each value's status
+/// and Poincaré points.
+#[test]
+fn killed_sweep_resumes_to_the_same_result() {
+    let sweep = |out: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "bifurcation",
+            "--param",
+            "s",
+            "--from",
+            "0.3",
+            "--to",
+            "3.0",
+            "--steps",
+            "12",
+            "--threads",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend_from_slice(&[
+            "--set",
+            "integration.transient_revolutions=60",
+            "--set",
+            "integration.recorded_revolutions=5",
+        ]);
+        a.extend_from_slice(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let full = tmp("full");
+    let o = bin().args(sweep(&full, &["--json"])).output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 12);
+    for p in pts {
+        assert!(p["value"].is_f64());
+        assert!(p["status"].is_string());
+        assert!(p["poincare"]["x_b"].is_array());
+    }
+
+    let part = tmp("part");
+    let mut child = bin()
+        .args(sweep(&part, &[]))
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let points = part.join("points").join("bifurcation-s");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    let mut saved = 0;
+    loop {
+        let n = std::fs::read_dir(&points)
+            .map(|d| {
+                d.filter_map(|e| e.ok())
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .count()
+            })
+            .unwrap_or(0);
+        saved = n;
+        if n >= 3 || std::time::Instant::now() > deadline {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    assert!(
+        (3..12).contains(&saved),
+        "the kill must interrupt the sweep part-way ({saved} points saved)"
+    );
+    assert!(
+        !part.join("bifurcation-s.csv").exists(),
+        "a killed sweep writes no result table"
+    );
+    let o = bin().args(sweep(&part, &["--resume"])).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(
+        csv_of(&part),
+        csv_of(&full),
+        "resumed sweep equals the uninterrupted one"
+    );
+    std::fs::remove_dir_all(&full).unwrap();
+    std::fs::remove_dir_all(&part).unwrap();
+}
+
+/// `run` on a study writes data, figures and a manifest with per-point status.
+#[test]
+fn run_writes_data_figures_and_manifest() {
+    let dir = tmp("run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "preset = \"water-gear-rotor\"\n[integration]\ntransient_revolutions = 20\nrecorded_revolutions = 5\n\
+         [[analysis]]\nkind = \"bifurcation\"\nparam = \"xi_r\"\nfrom = 0.02\nto = 0.2\nsteps = 3\ncontinuation = \"both\"\n\
+         [[analysis]]\nkind = \"orbits\"\nvalues = [0.5, 2.0]\nrevolutions_shown = 3\n\
+         [[analysis]]\nkind = \"simulate\"\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for f in [
+        "manifest.json",
+        "bifurcation-xi_r.csv",
+        "bifurcation-xi_r.npy",
+        "bifurcation-xi_r.png",
+        "bifurcation-xi_r.svg",
+        "bifurcation-xi_r-status.csv",
+        "orbits-s.png",
+        "orbits-s.svg",
+        "simulate-orbits.png",
+        "simulate-spectrum.png",
+        "simulate-series.npy",
+    ] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["command"], "run");
+    assert!(m["study_toml"]
+        .as_str()
+        .unwrap()
+        .contains("water-gear-rotor"));
+    let bif = &m["results"][0];
+    assert_eq!(
+        bif["points"].as_array().unwrap().len(),
+        6,
+        "two branches of three points"
+    );
+    assert!(bif["points"][0]["status"].is_string());
+    assert!(m["gearwhirl_version"].is_string());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
