@@ -239,8 +239,7 @@ fn killed_sweep_resumes_to_the_same_result() {
         .unwrap();
     let points = part.join("points").join("bifurcation-s");
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
-    let mut saved = 0;
-    loop {
+    let saved = loop {
         let n = std::fs::read_dir(&points)
             .map(|d| {
                 d.filter_map(|e| e.ok())
@@ -248,12 +247,11 @@ fn killed_sweep_resumes_to_the_same_result() {
                     .count()
             })
             .unwrap_or(0);
-        saved = n;
         if n >= 3 || std::time::Instant::now() > deadline {
-            break;
+            break n;
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    };
     child.kill().unwrap();
     let _ = child.wait();
     assert!(
