@@ -3,8 +3,8 @@
 use crate::output::OutDir;
 use crate::{figures, progress, ContinuationArg, Failure, StudyArgs};
 use gearwhirl::analysis::bifurcation::{
-    run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore, SweepOptions,
-    SweepPoint,
+    fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
+    SweepOptions, SweepPoint,
 };
 use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
 use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
@@ -109,6 +109,7 @@ fn response_summary<M: RotorModel<N>, const N: usize>(
         "reynolds": g.reynolds,
         "turbulence_factor": g.turbulence_factor,
         "model_states": N,
+        "stroboscopic": model.input_period().is_some(),
         "poincare_unit": "radial clearance C",
         "poincare": poincare_json(&section),
         "revolutions": r.report.t / std::f64::consts::TAU,
@@ -147,6 +148,18 @@ macro_rules! with_model {
     };
 }
 
+/// Spec §6: with a non-integer tooth number the forcing is not 2π-periodic, so the
+/// once-per-revolution sample is not a stroboscopic Poincaré section.
+fn warn_if_not_stroboscopic<M: RotorModel<N>, const N: usize>(model: &M) {
+    if model.input_period().is_none() {
+        eprintln!(
+            "warning: parameters.pinion_teeth = {} is not an integer: the mesh forcing is not \
+             2π-periodic, so the once-per-revolution points are not a stroboscopic Poincaré section",
+            model.groups().teeth
+        );
+    }
+}
+
 /// Indices of named states in a model's state vector (names were validated with the study).
 fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec<usize> {
     names
@@ -168,7 +181,7 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
 ) -> Result<ExitCode, Failure> {
     let clock = Instant::now();
     let model: M = study.build()?;
-    let x0 = study.initial_state_of(&model);
+    let x0 = study.initial_state_of(&model)?;
     let mut settings = study.response;
     settings.record_series = args.out.is_some();
     eprintln!(
@@ -179,6 +192,7 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
         settings.steps_per_revolution,
         N
     );
+    warn_if_not_stroboscopic(&model);
     let r = run_response(&model, x0, &settings);
     let mut summary = response_summary(&model, &r, study.tolerance);
     if let Some(dir) = &args.out {
@@ -303,7 +317,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study.at(param, v).map_err(|e| e.to_string())?;
         let m: M = s.build().map_err(|e| e.to_string())?;
-        let x0 = s.initial_state_of(&m);
+        let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
         Ok((m, x0))
     };
     let opts = SweepOptions {
@@ -312,6 +326,8 @@ fn sweep<M: RotorModel<N>, const N: usize>(
         progress: &tick,
         reliability_tolerance: study.tolerance,
         parallel: true,
+        // Everything that determines a point: the study (with its --sets) and the parameter.
+        fingerprint: fingerprint(&format!("{:?}|{}", study.raw, param.short())),
     };
     let d = run_sweep(&param.short(), values, build, &study.response, &opts);
     bar.finish_and_clear();
@@ -459,6 +475,7 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize>(
         values[0],
         values[values.len() - 1]
     );
+    warn_if_not_stroboscopic(&study.build::<M, N>()?);
     let d = sweep::<M, N>(study, param, values, continuation, Some(&store));
     let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
     let summary = write_bifurcation::<M, N>(&mut out, &name, param, &d, &signals, study)?;
@@ -506,6 +523,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
     resume: bool,
 ) -> Result<ExitCode, Failure> {
     let clock = Instant::now();
+    warn_if_not_stroboscopic(&study.build::<M, N>()?);
     let dir = default_out(args, "run");
     let mut out = OutDir::create(&dir)?;
     let mut results = Vec::new();
@@ -547,7 +565,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                 let model: M = study.build()?;
                 let mut settings = study.response;
                 settings.record_series = true;
-                let r = run_response(&model, study.initial_state_of(&model), &settings);
+                let r = run_response(&model, study.initial_state_of(&model)?, &settings);
                 let mut summary = response_summary(&model, &r, study.tolerance);
                 if r.report.status.is_ok() {
                     write_simulation::<M, N>(&mut out, name, study, &r, &indices::<M, N>(signals))?;
@@ -589,7 +607,7 @@ fn orbits<M: RotorModel<N>, const N: usize>(
             let m: M = s.build()?;
             let mut settings: ResponseSettings = s.response;
             settings.record_series = true;
-            let r = run_response(&m, s.initial_state_of(&m), &settings);
+            let r = run_response(&m, s.initial_state_of(&m)?, &settings);
             bar.inc(1);
             Ok((s, r))
         })

@@ -81,6 +81,7 @@ fn sweep(c: &mut Criterion) {
                         progress: &|_| {},
                         reliability_tolerance: 1e-6,
                         parallel: true,
+                        fingerprint: 0,
                     };
                     black_box(
                         run_sweep("s", &values, build, &settings, &opts)

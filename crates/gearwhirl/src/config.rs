@@ -22,6 +22,7 @@
 //! the field, the value and the allowed range ([`InputError`]); kernels carry no checks.
 
 use crate::analysis::bifurcation::Continuation;
+use crate::analysis::equilibrium::{static_equilibrium, NewtonSettings};
 use crate::analysis::response::ResponseSettings;
 use crate::error::{require_finite, require_positive, InputError};
 use crate::integrate::rk4::Rk4Mode;
@@ -184,6 +185,20 @@ pub struct RawModel {
     /// Variant V3: `symmetric` (default, one bearing station simulated) or `two` (two housings,
     /// the second with the `housing2_*` / `suspension2_*` parameters).
     pub stations: StationsName,
+    /// Initial state: `spec` (spec §11: y_b = −0.1, y_j = −0.4, y_r = −0.45, all else 0) or
+    /// `static-equilibrium` (Newton on the gravity + preload balance with the spinning film).
+    /// `[initial]` overrides apply on top of either.
+    pub start: StartName,
+}
+
+/// Initial-state choices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartName {
+    /// The spec §11 state (default).
+    Spec,
+    /// The static equilibrium (Newton iteration).
+    StaticEquilibrium,
 }
 
 /// Pinion variants (V2).
@@ -223,6 +238,7 @@ impl Default for RawModel {
             eccentricity_limit: 0.9999,
             pinion: PinionName::OnDisc,
             stations: StationsName::Symmetric,
+            start: StartName::Spec,
         }
     }
 }
@@ -833,10 +849,10 @@ impl RawStudy {
         // The initial state must be inside the clearance (every film of the chosen model).
         let e = if study.is_extended() {
             let m: WaterGearRotorExtended = study.build()?;
-            WaterGearRotorExtended::max_eccentricity(&study.initial_state_of(&m))
+            WaterGearRotorExtended::max_eccentricity(&study.initial_state_of(&m)?)
         } else {
             let m: WaterGearRotor = study.build()?;
-            WaterGearRotor::max_eccentricity(&study.initial_state_of(&m))
+            WaterGearRotor::max_eccentricity(&study.initial_state_of(&m)?)
         };
         if e >= 1.0 {
             return Err(InputError::range(
@@ -899,19 +915,44 @@ impl Study {
     }
 
     /// The initial state of the 9-DOF model.
-    pub fn initial_state(&self, model: &WaterGearRotor) -> [f64; STATES] {
+    pub fn initial_state(&self, model: &WaterGearRotor) -> Result<[f64; STATES], InputError> {
         self.initial_state_of(model)
     }
 
-    /// The initial state: the model's default with the study's overrides (by name).
-    pub fn initial_state_of<M: RotorModel<N>, const N: usize>(&self, model: &M) -> [f64; N] {
-        let mut x = model.default_initial_state();
+    /// The initial state: the spec state or the static equilibrium (`model.start`), with the
+    /// study's `[initial]` overrides (by name).
+    pub fn initial_state_of<M: RotorModel<N>, const N: usize>(
+        &self,
+        model: &M,
+    ) -> Result<[f64; N], InputError> {
+        let mut x = match self.raw.model.start {
+            StartName::Spec => model.default_initial_state(),
+            StartName::StaticEquilibrium => {
+                let e = static_equilibrium(
+                    model,
+                    &model.static_inputs(),
+                    &model.equilibrium_guess(),
+                    &NewtonSettings::default(),
+                );
+                if !e.converged {
+                    return Err(InputError::invalid(
+                        "model.start",
+                        format!(
+                            "the static-equilibrium Newton iteration did not converge at s = {} \
+                             (residual {:.3e} after {} iterations); use start = \"spec\"",
+                            self.speed_ratio, e.residual, e.iterations
+                        ),
+                    ));
+                }
+                e.state
+            }
+        };
         for (name, v) in &self.initial {
             if let Some(i) = M::state_names().iter().position(|n| n == name) {
                 x[i] = *v;
             }
         }
-        x
+        Ok(x)
     }
 
     /// The study with a sweep parameter set to `value`, validated.

@@ -115,12 +115,42 @@ pub struct SweepPoint {
     pub section: Vec<Vec<f64>>,
     /// State at the end of the run (the continuation start of the next point).
     pub final_state: Vec<f64>,
-    /// Largest step-doubling local-error estimate seen.
+    /// Largest step-doubling local-error estimate seen (NaN when never measured; stored as
+    /// `null` in JSON).
+    #[serde(with = "nan_as_null")]
     pub max_error_estimate: f64,
     /// Largest number of RK4 sub-steps per output step.
     pub max_substeps: u32,
     /// Wall time of the point [s] (not part of the comparison of results).
     pub wall_seconds: f64,
+    /// Fingerprint of the study that produced the point: a resumed sweep reuses a saved point
+    /// only when it matches (so a changed study never picks up stale results).
+    #[serde(default)]
+    pub fingerprint: u64,
+}
+
+/// Serialises a float with NaN as `null` and reads `null` back as NaN (JSON has no NaN).
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+}
+
+/// A stable 64-bit FNV-1a hash of a text (for [`SweepOptions::fingerprint`]).
+pub fn fingerprint(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 impl SweepPoint {
@@ -227,6 +257,7 @@ fn run_point<S, B, const N: usize>(
     start: Option<[f64; N]>,
     settings: &ResponseSettings,
     reliability_tolerance: f64,
+    fingerprint: u64,
 ) -> SweepPoint
 where
     S: DynamicalSystem<N>,
@@ -248,6 +279,7 @@ where
             max_error_estimate: f64::NAN,
             max_substeps: 0,
             wall_seconds: 0.0,
+            fingerprint,
         },
         Ok((sys, x_default)) => {
             let x0 = start.unwrap_or(x_default);
@@ -264,10 +296,16 @@ where
                 } else {
                     Vec::new()
                 },
-                final_state: r.report.x.to_vec(),
+                // A diverged state holds non-finite numbers: keep none of it.
+                final_state: if r.report.x.iter().all(|v| v.is_finite()) {
+                    r.report.x.to_vec()
+                } else {
+                    Vec::new()
+                },
                 max_error_estimate: r.report.max_error_estimate,
                 max_substeps: r.report.max_substeps,
                 wall_seconds: r.wall_seconds,
+                fingerprint,
             }
         }
     }
@@ -285,6 +323,9 @@ pub struct SweepOptions<'a> {
     pub reliability_tolerance: f64,
     /// Run fresh-start points in parallel (results are identical either way).
     pub parallel: bool,
+    /// Fingerprint of the study (see [`fingerprint`]); saved points with another one are
+    /// recomputed on resume.
+    pub fingerprint: u64,
 }
 
 /// Runs a sweep of `parameter` over `values`. `build(value)` returns the model at that value
@@ -302,6 +343,9 @@ where
 {
     use rayon::prelude::*;
     let tol = opts.reliability_tolerance;
+    let fp = opts.fingerprint;
+    let matches =
+        |p: &SweepPoint, i: usize| p.value.to_bits() == values[i].to_bits() && p.fingerprint == fp;
     let finish = |p: SweepPoint| {
         if let Some(store) = opts.store {
             // A failed save only costs a recomputation on resume; report it as a warning.
@@ -314,7 +358,7 @@ where
     };
     let fresh = |i: usize| -> SweepPoint {
         if let Some(p) = opts.store.and_then(|s| s.load(Branch::Fresh, i)) {
-            if p.value.to_bits() == values[i].to_bits() {
+            if matches(&p, i) {
                 (opts.progress)(&p);
                 return p;
             }
@@ -327,6 +371,7 @@ where
             None,
             settings,
             tol,
+            fp,
         ))
     };
     let chain = |branch: Branch| -> Vec<SweepPoint> {
@@ -341,14 +386,14 @@ where
             let loaded = opts
                 .store
                 .and_then(|s| s.load(branch, i))
-                .filter(|p| p.value.to_bits() == values[i].to_bits());
+                .filter(|p| matches(p, i));
             let p = match loaded {
                 Some(p) => {
                     (opts.progress)(&p);
                     p
                 }
                 None => finish(run_point(
-                    &build, i, values[i], branch, start, settings, tol,
+                    &build, i, values[i], branch, start, settings, tol, fp,
                 )),
             };
             start = if p.status.is_ok() && p.final_state.len() == N {
@@ -441,6 +486,7 @@ mod tests {
             progress: &|_| {},
             reliability_tolerance: 1e-6,
             parallel,
+            fingerprint: 1,
         };
         run_sweep("s", &values, build, &settings(), &opts)
     }
@@ -495,6 +541,7 @@ mod tests {
             Some(x),
             &settings(),
             1e-6,
+            1,
         );
         assert!(again.same_result(fwd[3]));
     }
@@ -529,6 +576,7 @@ mod tests {
                 progress: &|_| {},
                 reliability_tolerance: 1e-6,
                 parallel: true,
+                fingerprint: 1,
             };
             let resumed = run_sweep("s", &values, build, &settings(), &opts);
             assert!(same(&full, &resumed), "{c:?}");
@@ -561,6 +609,53 @@ mod tests {
         }
     }
 
+    /// A saved point of another study (different fingerprint) is recomputed, not reused; a
+    /// point with a NaN error estimate round-trips through JSON (as null).
+    #[test]
+    fn stale_points_are_not_reused_and_nan_roundtrips() {
+        let dir = std::env::temp_dir().join(format!("gearwhirl-stale-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let store = DirectoryStore::new(&dir);
+        let values = [1.0];
+        let mut opts = SweepOptions {
+            continuation: Continuation::None,
+            store: Some(&store),
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: false,
+            fingerprint: 7,
+        };
+        let plain = ResponseSettings {
+            mode: crate::integrate::rk4::Rk4Mode::Plain { probe_interval: 0 },
+            ..settings()
+        };
+        let a = run_sweep("s", &values, build, &plain, &opts);
+        assert!(a.points[0].max_error_estimate.is_nan());
+        let loaded = store
+            .load(Branch::Fresh, 0)
+            .expect("NaN point saved and readable");
+        assert!(loaded.max_error_estimate.is_nan() && loaded.fingerprint == 7);
+        let counting = CountingStore {
+            inner: &store,
+            saves: std::sync::atomic::AtomicUsize::new(0),
+        };
+        opts.store = Some(&counting);
+        run_sweep("s", &values, build, &plain, &opts);
+        assert_eq!(
+            counting.saves.load(std::sync::atomic::Ordering::Relaxed),
+            0,
+            "same study: reused"
+        );
+        opts.fingerprint = 8;
+        run_sweep("s", &values, build, &plain, &opts);
+        assert_eq!(
+            counting.saves.load(std::sync::atomic::Ordering::Relaxed),
+            1,
+            "other study: recomputed"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     /// An invalid value becomes an `invalid_input` point; the sweep goes on.
     #[test]
     fn invalid_point_does_not_abort_the_sweep() {
@@ -571,6 +666,7 @@ mod tests {
             progress: &|_| {},
             reliability_tolerance: 1e-6,
             parallel: false,
+            fingerprint: 1,
         };
         let d = run_sweep("s", &values, build, &settings(), &opts);
         assert_eq!(d.points[0].status.label, "invalid_input");

@@ -60,8 +60,8 @@ impl ResponseSettings {
 pub struct Response<const N: usize> {
     /// How the run ended, and the integrator's diagnostics.
     pub report: Rk4Report<N>,
-    /// Stroboscopic section points (full states at τ = 2πn in the recorded window; the first
-    /// point is at the end of the transient).
+    /// Stroboscopic section points: full states at τ = 2πn for the recorded revolutions
+    /// n = transient + 1 … transient + recorded.
     pub section: Stroboscopic<N>,
     /// The recorded time series (all states), when asked for.
     pub series: Option<Recorder>,

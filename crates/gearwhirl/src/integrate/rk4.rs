@@ -41,7 +41,8 @@ pub enum Rk4Mode {
     SubStepped {
         /// Absolute tolerance on the max-norm step-doubling estimate `|y_n − y_2n|/15`.
         tolerance: f64,
-        /// Largest number of sub-steps per output step before the run fails.
+        /// Largest number of sub-steps per output step (in the fine pass of the step-doubling
+        /// pair) before the run fails with `ErrorTooLarge`.
         max_substeps: u32,
     },
 }
@@ -91,10 +92,13 @@ pub struct Rk4Report<const N: usize> {
 }
 
 impl<const N: usize> Rk4Report<N> {
-    /// `true` if plain-mode results should not be trusted: the stiffness estimate exceeded the
-    /// stability limit or the measured local error exceeded `tolerance`.
+    /// `true` if the results should not be trusted: the stiffness estimate exceeded the
+    /// stability limit, the measured local error exceeded `tolerance`, or (plain mode with
+    /// `probe_interval = 0`) the error was never measured, so nothing vouches for it.
     pub fn unreliable(&self, tolerance: f64) -> bool {
-        self.max_stability_ratio > 1.0 || self.max_error_estimate > tolerance
+        self.max_stability_ratio > 1.0
+            || self.max_error_estimate > tolerance
+            || self.max_error_estimate.is_nan()
     }
 }
 
@@ -289,7 +293,15 @@ where
         report.status = RunStatus::from_stop(reason, t0);
         return report;
     }
-    let inputs = InputSource::new(sys, t0, h);
+    // The table serves the plain mode's fixed grid; sub-steps evaluate inputs on demand.
+    let inputs = if matches!(cfg.mode, Rk4Mode::Plain { .. }) {
+        InputSource::new(sys, t0, h)
+    } else {
+        InputSource {
+            table: Vec::new(),
+            offset: 0,
+        }
+    };
     report.tabulated_inputs = inputs.tabulated();
     let grid = |n: u64| t0 + n as f64 * h;
 
@@ -373,10 +385,12 @@ where
                 if let Some(rate) = sys.stiffness_rate(&x) {
                     // Keep rate·h_sub ≤ 2, safely inside the 2.785 limit (spec §7.2).
                     let need = (rate * h / 2.0).ceil();
+                    // The fine pass uses 2n sub-steps, so n is capped at max_substeps/2.
+                    let cap = (max_substeps / 2).max(1);
                     let need = if need.is_finite() {
-                        need.clamp(1.0, max_substeps as f64) as u32
+                        need.clamp(1.0, cap as f64) as u32
                     } else {
-                        max_substeps
+                        cap
                     };
                     n_sub = n_sub.max(need);
                 }
@@ -414,7 +428,7 @@ where
                         };
                         break 'steps;
                     }
-                    if 2 * n_sub > max_substeps {
+                    if 4 * n_sub > max_substeps {
                         report.status = RunStatus::ErrorTooLarge { t, estimate: e };
                         max_err = max_err.max(e);
                         break 'steps;

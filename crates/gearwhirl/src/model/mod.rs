@@ -27,7 +27,23 @@ pub trait RotorModel<const N: usize>: DynamicalSystem<N> + Sync + Sized {
     fn default_initial_state(&self) -> [f64; N];
     /// The largest film eccentricity ratio of a state (must stay < 1).
     fn max_eccentricity(x: &[f64; N]) -> f64;
+    /// The time-averaged inputs for a static equilibrium: no unbalance, mean mesh stiffness,
+    /// no transmission error.
+    fn static_inputs(&self) -> Self::Inputs;
+    /// A starting point for the static-equilibrium Newton iteration: the default state with
+    /// the mesh wound up to carry the preload (q = β + f̂₀/κ_m), outside the backlash dead zone
+    /// where the mesh Jacobian vanishes.
+    fn equilibrium_guess(&self) -> [f64; N];
 }
+
+/// The static inputs of the seed-000 models.
+const STATIC_FORCING: water_gear_rotor::Forcing = water_gear_rotor::Forcing {
+    cos_spin: 0.0,
+    sin_spin: 0.0,
+    mesh_factor: 1.0,
+    error: 0.0,
+    error_rate: 0.0,
+};
 
 impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
     fn state_names() -> &'static [&'static str; water_gear_rotor::STATES] {
@@ -50,6 +66,14 @@ impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
     fn max_eccentricity(x: &[f64; water_gear_rotor::STATES]) -> f64 {
         WaterGearRotor::eccentricity_ratio(x)
     }
+    fn equilibrium_guess(&self) -> [f64; water_gear_rotor::STATES] {
+        let mut x = WaterGearRotor::default_initial_state(self);
+        x[water_gear_rotor::index::Q] = self.frozen_wind_up();
+        x
+    }
+    fn static_inputs(&self) -> water_gear_rotor::Forcing {
+        STATIC_FORCING
+    }
 }
 
 impl RotorModel<{ water_gear_rotor_extended::EXTENDED_STATES }> for WaterGearRotorExtended {
@@ -68,5 +92,13 @@ impl RotorModel<{ water_gear_rotor_extended::EXTENDED_STATES }> for WaterGearRot
     fn max_eccentricity(x: &[f64; water_gear_rotor_extended::EXTENDED_STATES]) -> f64 {
         let (a, b) = WaterGearRotorExtended::eccentricity_ratios(x);
         a.max(b)
+    }
+    fn equilibrium_guess(&self) -> [f64; water_gear_rotor_extended::EXTENDED_STATES] {
+        let mut x = WaterGearRotorExtended::default_initial_state(self);
+        x[water_gear_rotor_extended::ext_index::Q] = self.frozen_wind_up();
+        x
+    }
+    fn static_inputs(&self) -> water_gear_rotor::Forcing {
+        STATIC_FORCING
     }
 }

@@ -328,8 +328,9 @@ impl LineOfAction {
 pub enum MeshStiffness {
     /// k_m(τ) = k_m0 [1 + ε_m cos(z_p τ)] (default).
     Sinusoidal,
-    /// Rectangular single/double-tooth wave with contact ratio ε_α ∈ (1, 2): k_m0(1 + ε_m)
-    /// while frac(z_p τ/2π) < ε_α − 1 (two pairs in contact), else k_m0(1 − ε_m) [REC].
+    /// Rectangular single/double-tooth wave with contact ratio ε_α ∈ (1, 2) and d = ε_α − 1:
+    /// k_m0[1 + 2ε_m(1 − d)] while frac(z_p τ/2π) < d (two pairs in contact), else
+    /// k_m0(1 − 2ε_m d) [REC]: mean k_m0 and peak-to-peak 2ε_m k_m0, as the sinusoid.
     Rectangular {
         /// Contact ratio ε_α.
         contact_ratio: f64,
@@ -469,6 +470,9 @@ pub struct Groups {
     pub preload: f64,
     /// Quadratic housing damping group c_q C/m_b (V4).
     pub quadratic_damping: f64,
+    /// k/(m_r ω_n²): 1 for ω_n = √(k/m_r); otherwise the factor that turns 1/s² into
+    /// k/(m_r ω²) in every stiffness term.
+    pub stiffness_scale: f64,
     /// Mean Reynolds number Re = ρ_w ω R C/μ.
     pub reynolds: f64,
     /// Turbulence multiplier T(Re) applied to the film force.
@@ -529,6 +533,10 @@ impl Groups {
             transmission_error: p.transmission_error_m / c,
             preload: p.preload_n / (k * c),
             quadratic_damping: p.housing_quadratic_damping_ns2_per_m2 * c / p.housing_mass_kg,
+            stiffness_scale: match o.natural_frequency {
+                NaturalFrequency::Shaft => 1.0,
+                NaturalFrequency::Suspension => k / (m_r * wn * wn),
+            },
             reynolds: re,
             turbulence_factor: tf,
             long_to_short: long_to_short_units(p.bearing_radius_m / p.bearing_length_m),
@@ -551,6 +559,18 @@ pub struct Forcing {
     pub error: f64,
     /// ê′(τ) = ê_a z_p cos z_p τ.
     pub error_rate: f64,
+}
+
+/// Radial squeeze-film damping coefficient of a film law at ε², in units of F_B per unit
+/// ε′: short bearing (π-film or Capone) `2π(1+2ε²)/(1−ε²)^{5/2}` (spec §7.2), long π-film
+/// `(24R²/L²)·(π − 16/(π(2+ε²)))/(1−ε²)^{3/2}` (spec §5.3 converted to F_B).
+#[inline]
+pub fn squeeze_coefficient(law: FilmLaw, long_to_short: f64, e2: f64) -> f64 {
+    let one = 1.0 - e2;
+    match law {
+        FilmLaw::LongPiFilm => long_to_short * (PI - 16.0 / (PI * (2.0 + e2))) / (one * one.sqrt()),
+        _ => 2.0 * PI * (1.0 + 2.0 * e2) / (one * one * one.sqrt()),
+    }
 }
 
 /// The seed-000 model at one speed ratio, ready to integrate.
@@ -589,7 +609,8 @@ impl WaterGearRotor {
         o.validate("model.")?;
         require_positive("speed_ratio", s)?;
         let g = Groups::new(p, o, s);
-        let s2 = s * s;
+        // Stiffness terms scale with k/(m_r ω²) = stiffness_scale/s²; gravity with G/s².
+        let s2 = s * s / g.stiffness_scale;
         let fb = g.sigma / s;
         let (nx, ny) = o.line_of_action.unit_vector();
         Ok(WaterGearRotor {
@@ -607,12 +628,13 @@ impl WaterGearRotor {
             cgf: 1.0 / g.alpha_g,
             cm1: g.kappa_m / s2,
             cm2: 2.0 * g.xi_m / s,
-            gs: g.gravity / s2,
+            gs: g.gravity / (s * s),
             f0s: g.preload / s2,
             inv_ae: 1.0 / g.alpha_e,
             nx,
             ny,
-            q_frozen: g.backlash + g.preload / g.kappa_m,
+            // Without backlash the dead zone is gone, so only the preload deflection remains.
+            q_frozen: if o.backlash { g.backlash } else { 0.0 } + g.preload / g.kappa_m,
             e_limit2: o.eccentricity_limit * o.eccentricity_limit,
             groups: g,
             options: *o,
@@ -706,10 +728,11 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
             MeshStiffness::Sinusoidal => 1.0 + g.mesh_variation * cm,
             MeshStiffness::Rectangular { contact_ratio } => {
                 let frac = zm / TAU;
-                if frac < contact_ratio - 1.0 {
-                    1.0 + g.mesh_variation
+                let d = contact_ratio - 1.0;
+                if frac < d {
+                    1.0 + 2.0 * g.mesh_variation * (1.0 - d)
                 } else {
-                    1.0 - g.mesh_variation
+                    1.0 - 2.0 * g.mesh_variation * d
                 }
             }
         };
@@ -781,13 +804,9 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
             let dy = z[index::Y_J] - z[index::Y_B];
             (dx * dx + dy * dy).min(0.999_999)
         };
-        let one = 1.0 - e2;
         let film = g.sigma * g.turbulence_factor / g.speed_ratio
             * (1.0 / g.alpha_j + 1.0 / g.alpha_b)
-            * 2.0
-            * PI
-            * (1.0 + 2.0 * e2)
-            / (one * one * one.sqrt());
+            * squeeze_coefficient(self.options.film_law, g.long_to_short, e2);
         Some(film)
     }
 
@@ -835,14 +854,12 @@ mod tests {
     /// q̈ for positions `xs` [m] and velocities `vs` [m/s] at time `t` [s].
     fn dimensional_accelerations(
         p: &Parameters,
-        s: f64,
+        w: f64,
         t: f64,
         xs: &[f64; 9],
         vs: &[f64; 9],
     ) -> [f64; 9] {
         let k = p.shaft_stiffness_n_per_m;
-        let wn = (k / p.rotor_mass_kg).sqrt();
-        let w = s * wn;
         let c = p.radial_clearance_m;
         let m_e = p.equivalent_mesh_mass_kg();
         let c_m = 2.0 * p.mesh_damping_ratio * (p.mesh_stiffness_n_per_m * m_e).sqrt();
@@ -906,7 +923,8 @@ mod tests {
     }
 
     /// Oracle: spec §4 [DER] — the dimensionless right-hand side must reproduce the
-    /// dimensional one of §3, x″ = Ẍ/(Cω²), at random states, times and speed ratios.
+    /// dimensional one of §3, x″ = Ẍ/(Cω²), at random states, times and speed ratios, for
+    /// both definitions of ω_n (`natural_frequency = shaft | suspension`).
     /// Tolerance 1e-10 relative to the largest acceleration term: the two forms differ only
     /// by the order of floating-point operations (and the phase reduction mod 2π).
     #[test]
@@ -914,9 +932,18 @@ mod tests {
         const REL_TOL: f64 = 1e-10;
         let p = Parameters::default();
         let mut rng = Rng(7);
-        for _ in 0..200 {
+        for k in 0..400 {
             let s = rng.range(0.1, 6.1);
-            let m = WaterGearRotor::new(&p, &Options::default(), s).unwrap();
+            // Both definitions of ω_n (the scaling must not change the physics).
+            let o = Options {
+                natural_frequency: if k % 2 == 0 {
+                    NaturalFrequency::Shaft
+                } else {
+                    NaturalFrequency::Suspension
+                },
+                ..Options::default()
+            };
+            let m = WaterGearRotor::new(&p, &o, s).unwrap();
             let w = m.groups().spin_rad_s;
             let c = p.radial_clearance_m;
             let tau = rng.range(0.0, 50.0);
@@ -931,7 +958,7 @@ mod tests {
             m.rhs(tau, &z, &mut dz);
             let xs: [f64; 9] = std::array::from_fn(|i| z[i] * c);
             let vs: [f64; 9] = std::array::from_fn(|i| z[i + VELOCITY_OFFSET] * c * w);
-            let acc = dimensional_accelerations(&p, s, tau / w, &xs, &vs);
+            let acc = dimensional_accelerations(&p, w, tau / w, &xs, &vs);
             let scale = acc.iter().fold(0.0f64, |a, v| a.max(v.abs())) / (c * w * w);
             for i in 0..9 {
                 let expected = acc[i] / (c * w * w);
@@ -1108,8 +1135,9 @@ mod tests {
         assert_eq!(m.input_period(), None);
     }
 
-    /// Rectangular mesh stiffness: two levels k_m0(1 ± ε_m), the high one for the first
-    /// (ε_α − 1) of each mesh period.
+    /// Rectangular mesh stiffness: levels k_m0[1 + 2ε_m(1−d)] for the first d = ε_α − 1 of each
+    /// mesh period and k_m0(1 − 2ε_m d) after (1.16 and 0.76 for ε_m = 0.2, ε_α = 1.6), so
+    /// the mean is k_m0 (checked by midpoint averaging over a mesh period, to the sampling bound).
     #[test]
     fn rectangular_mesh_stiffness_levels() {
         let o = Options {
@@ -1118,7 +1146,17 @@ mod tests {
         };
         let m = WaterGearRotor::new(&Parameters::default(), &o, 1.0).unwrap();
         let mesh_period = TAU / 20.0;
-        assert!((m.inputs(0.1 * mesh_period).mesh_factor - 1.2).abs() < 1e-15);
-        assert!((m.inputs(0.9 * mesh_period).mesh_factor - 0.8).abs() < 1e-15);
+        assert!((m.inputs(0.1 * mesh_period).mesh_factor - 1.16).abs() < 1e-14);
+        assert!((m.inputs(0.9 * mesh_period).mesh_factor - 0.76).abs() < 1e-14);
+        let n = 100_000;
+        let mean: f64 = (0..n)
+            .map(|k| {
+                m.inputs((k as f64 + 0.5) / n as f64 * mesh_period)
+                    .mesh_factor
+            })
+            .sum::<f64>()
+            / n as f64;
+        // Midpoint sampling places the jump to within one sample: error ≤ 2ε_m/n = 4e-6.
+        assert!((mean - 1.0).abs() < 4e-6, "mean {mean}");
     }
 }

@@ -79,12 +79,13 @@
 //! Φ     = κ_m(τ) f_b(δ)/s² + (2ξ_m/s) δ′,   δ = (x_m − x_g) n_x + (y_m − y_g) n_y + q − ê(τ)
 //! ```
 
+use super::bearing::FilmLaw;
 use super::water_gear_rotor::{
-    Forcing, Groups, Options, Parameters, Torsion, WaterGearRotor, STATES as BASE_STATES,
+    squeeze_coefficient, Forcing, Groups, Options, Parameters, Torsion, WaterGearRotor,
+    STATES as BASE_STATES,
 };
 use crate::error::InputError;
 use crate::system::{DynamicalSystem, StateFault};
-use std::f64::consts::PI;
 
 /// Number of first-order states (15 DOF).
 pub const EXTENDED_STATES: usize = 30;
@@ -181,8 +182,12 @@ struct Station {
     k1: f64,
     /// κ_3.
     k3: f64,
-    /// (σT/s)(1/α_j + 1/α_b)·2π, the ε-independent part of the spec §7.2 rate.
+    /// (σT/s)(1/α_j + 1/α_b), the ε- and law-independent part of the spec §7.2 rate.
     rate: f64,
+    /// Film law (for the squeeze coefficient).
+    law: FilmLaw,
+    /// 24R²/L² (long-bearing unit conversion).
+    long_to_short: f64,
 }
 
 impl Station {
@@ -200,8 +205,7 @@ impl Station {
     #[inline]
     fn film_rate(&self, dx: f64, dy: f64) -> f64 {
         let e2 = (dx * dx + dy * dy).min(0.999_999);
-        let one = 1.0 - e2;
-        self.rate * (1.0 + 2.0 * e2) / (one * one * one.sqrt())
+        self.rate * squeeze_coefficient(self.law, self.long_to_short, e2)
     }
 }
 
@@ -255,7 +259,8 @@ impl WaterGearRotorExtended {
         // Validates p, o and s and computes the base groups.
         let base = WaterGearRotor::new(p, o, s)?;
         let g = *base.groups();
-        let s2 = s * s;
+        // Stiffness terms scale with stiffness_scale/s² (see the base model); gravity with G/s².
+        let s2 = s * s / g.stiffness_scale;
         let fb = g.sigma / s;
         let (nx, ny) = o.line_of_action.unit_vector();
         // The same expressions as `Groups::new`, so identical stations give identical bits.
@@ -280,10 +285,9 @@ impl WaterGearRotorExtended {
             cbq: q,
             k1,
             k3,
-            rate: g.sigma * g.turbulence_factor / g.speed_ratio
-                * (1.0 / g.alpha_j + 1.0 / alpha_b)
-                * 2.0
-                * PI,
+            rate: g.sigma * g.turbulence_factor / g.speed_ratio * (1.0 / g.alpha_j + 1.0 / alpha_b),
+            law: o.film_law,
+            long_to_short: g.long_to_short,
         };
         let station1 = station(g.alpha_b, g.xi_b, g.kappa_1, g.kappa_3, g.quadratic_damping);
         let station2 = station(
@@ -318,7 +322,7 @@ impl WaterGearRotorExtended {
             cgf: 1.0 / g.alpha_g,
             cm1: g.kappa_m / s2,
             cm2: 2.0 * g.xi_m / s,
-            gs: g.gravity / s2,
+            gs: g.gravity / (s * s),
             f0s: g.preload / s2,
             inv_ae: 1.0 / g.alpha_e,
             nx,
