@@ -187,10 +187,12 @@ mod tests {
     /// no STE) stays there to 1e-9 over 20 revolutions at a speed where it is stable.
     #[test]
     fn rotor_static_equilibrium_is_a_rest_point() {
-        let mut p = Parameters::default();
-        p.unbalance_m = 0.0;
-        p.mesh_stiffness_variation = 0.0;
-        p.transmission_error_m = 0.0;
+        let p = Parameters {
+            unbalance_m: 0.0,
+            mesh_stiffness_variation: 0.0,
+            transmission_error_m: 0.0,
+            ..Parameters::default()
+        };
         let m = WaterGearRotor::new(&p, &Options::default(), 0.5).unwrap();
         let e = static_equilibrium(
             &m,
