@@ -344,8 +344,10 @@ fn check_values(study: &Study, param: &SweepParameter, values: &[f64]) -> Result
     Ok(())
 }
 
-fn point_json(p: &SweepPoint, file: Option<&str>) -> Value {
-    json!({
+/// One sweep point as JSON; the Poincaré points only when asked (the manifest refers to the
+/// CSV instead, which keeps a 1 000-point sweep's memory small).
+fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value {
+    let mut v = json!({
         "value": p.value,
         "branch": p.branch.name(),
         "status": p.status.label,
@@ -353,9 +355,12 @@ fn point_json(p: &SweepPoint, file: Option<&str>) -> Value {
         "reliable": p.status.reliable,
         "max_error_estimate": p.max_error_estimate,
         "max_substeps": p.max_substeps,
-        "poincare": poincare_json(&p.section),
         "file": file,
-    })
+    });
+    if with_poincare {
+        v["poincare"] = poincare_json(&p.section);
+    }
+    v
 }
 
 /// Writes a bifurcation diagram's data and figures; returns its JSON summary.
@@ -370,7 +375,9 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
     let names = M::state_names();
     let mut header = vec!["value", "branch", "point", "revolution"];
     header.extend(names.iter());
-    let mut rows = Vec::new();
+    let width = header.len();
+    let total: usize = d.points.iter().map(|p| p.section.len()).sum();
+    let mut flat = Vec::with_capacity(total * width);
     for p in &d.points {
         let branch = match p.branch.name() {
             "forward" => 1.0,
@@ -378,15 +385,14 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
             _ => 0.0,
         };
         for (k, s) in p.section.iter().enumerate() {
-            let mut row = vec![p.value, branch, p.index as f64, k as f64];
-            row.extend_from_slice(s);
-            rows.push(row);
+            flat.extend_from_slice(&[p.value, branch, p.index as f64, k as f64]);
+            flat.extend_from_slice(s);
         }
     }
     let csv = format!("{name}.csv");
-    out.csv(&csv, &header, &rows)?;
-    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    out.npy(&format!("{name}.npy"), rows.len(), header.len(), &flat)?;
+    out.csv_flat(&csv, &header, &flat)?;
+    out.npy(&format!("{name}.npy"), total, width, &flat)?;
+    drop(flat);
     let status_rows: Vec<String> = d
         .points
         .iter()
@@ -420,7 +426,7 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
         "parameter_label": param.label(),
         "continuation": d.continuation,
         "failures": d.failures(),
-        "points": d.points.iter().map(|p| point_json(p, Some(&csv))).collect::<Vec<_>>(),
+        "points": d.points.iter().map(|p| point_json(p, Some(&csv), false)).collect::<Vec<_>>(),
     }))
 }
 
@@ -486,7 +492,22 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize>(
         clock.elapsed().as_secs_f64(),
     )?;
     if args.json {
-        print_json(&summary);
+        // The JSON summary on stdout carries every value's Poincaré points, built one at a time.
+        let mut full = summary.clone();
+        full["points"] = Value::Array(Vec::new());
+        let mut text = serde_json::to_string(&full).expect("serialisable");
+        text.truncate(text.rfind("\"points\":[]").expect("points key") + "\"points\":[".len());
+        for (k, p) in d.points.iter().enumerate() {
+            if k > 0 {
+                text.push(',');
+            }
+            let file = format!("{name}.csv");
+            text.push_str(
+                &serde_json::to_string(&point_json(p, Some(&file), true)).expect("serialisable"),
+            );
+        }
+        text.push_str("]}");
+        println!("{text}");
     }
     eprintln!(
         "{} points, {} not ok; results in {}",

@@ -50,6 +50,19 @@ impl OutDir {
         Ok(p)
     }
 
+    /// Writes a CSV table from row-major data.
+    pub fn csv_flat(
+        &mut self,
+        name: &str,
+        header: &[&str],
+        data: &[f64],
+    ) -> Result<PathBuf, Failure> {
+        let p = self.dir.join(name);
+        gearwhirl::io::write_csv_flat(&p, header, data).map_err(|e| Self::io_err(&p, e))?;
+        self.record(&p);
+        Ok(p)
+    }
+
     /// Writes a 2-D NPY array.
     pub fn npy(
         &mut self,

@@ -21,6 +21,50 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// Writes a file atomically by streaming into a temporary file in the same folder, then
+/// renaming it (no whole-file buffer in memory).
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::other(format!("{} has no file name", path.display())))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp: PathBuf = path.with_file_name(format!(".{file_name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let f = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+        fill(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
+        f.sync_all()
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, path)
+}
+
+/// Streams a CSV table from row-major data with `header.len()` columns to a file, atomically.
+pub fn write_csv_flat(path: &Path, header: &[&str], data: &[f64]) -> std::io::Result<()> {
+    let cols = header.len().max(1);
+    write_atomic_with(path, |w| {
+        writeln!(w, "{}", header.join(","))?;
+        for row in data.chunks(cols) {
+            for (k, v) in row.iter().enumerate() {
+                if k > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "{v:?}")?;
+            }
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })
+}
+
 /// A CSV table: header plus rows of numbers (written with full `f64` round-trip precision).
 pub fn csv_string(header: &[&str], rows: &[Vec<f64>]) -> String {
     let mut s = header.join(",");
@@ -28,6 +72,25 @@ pub fn csv_string(header: &[&str], rows: &[Vec<f64>]) -> String {
     for r in rows {
         let line: Vec<String> = r.iter().map(|v| format!("{v:?}")).collect();
         s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// A CSV table from row-major data with `header.len()` columns (no per-row allocation).
+pub fn csv_string_flat(header: &[&str], data: &[f64]) -> String {
+    use std::fmt::Write as _;
+    let cols = header.len().max(1);
+    let mut s = String::with_capacity(data.len() * 20 + 64);
+    s.push_str(&header.join(","));
+    s.push('\n');
+    for row in data.chunks(cols) {
+        for (k, v) in row.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            let _ = write!(s, "{v:?}");
+        }
         s.push('\n');
     }
     s
@@ -99,6 +162,32 @@ mod tests {
         let parsed: Vec<f64> = line.split(',').map(|t| t.parse().unwrap()).collect();
         assert_eq!(parsed[0].to_bits(), v.to_bits());
         assert_eq!(parsed[1].to_bits(), (-1e-17f64).to_bits());
+    }
+
+    /// The flat writer gives the same text as the row writer.
+    #[test]
+    fn flat_csv_equals_row_csv() {
+        let rows = vec![vec![1.0, 2.5], vec![-0.1, 1e-300]];
+        let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+        assert_eq!(
+            csv_string(&["a", "b"], &rows),
+            csv_string_flat(&["a", "b"], &flat)
+        );
+    }
+
+    /// The streaming writer gives the same bytes as the in-memory one.
+    #[test]
+    fn streamed_csv_equals_in_memory_csv() {
+        let dir = std::env::temp_dir().join(format!("gearwhirl-io-stream-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("t.csv");
+        let flat = [1.0, 2.5, -0.1, 1e-300, f64::MAX, 0.1 + 0.2];
+        write_csv_flat(&p, &["a", "b"], &flat).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&p).unwrap(),
+            csv_string_flat(&["a", "b"], &flat)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// Atomic write leaves no temporary file and replaces an existing file.
