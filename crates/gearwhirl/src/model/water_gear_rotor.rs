@@ -578,7 +578,7 @@ pub fn squeeze_coefficient(law: FilmLaw, long_to_short: f64, e2: f64) -> f64 {
 pub struct WaterGearRotor {
     groups: Groups,
     options: Options,
-    // Precomputed coefficients of the right-hand side (names follow docs/theory.md §2).
+    // Precomputed coefficients of the right-hand side (names follow docs/theory.md §4).
     cb1: f64,
     cb2: f64,
     cbf: f64,
