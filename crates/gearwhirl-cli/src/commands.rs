@@ -643,7 +643,7 @@ fn orbits<M: RotorModel<N>, const N: usize>(
         summary["value"] = json!(v);
         summaries.push(summary);
         if r.report.status.is_ok() {
-            let stem = format!("{name}-{}{}", param.short(), v);
+            let stem = format!("{name}-{v}");
             let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
             write_simulation::<M, N>(out, &stem, &s, &r, &signals)?;
         }
