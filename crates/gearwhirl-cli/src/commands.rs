@@ -355,6 +355,7 @@ fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value 
         "reliable": p.status.reliable,
         "max_error_estimate": p.max_error_estimate,
         "max_substeps": p.max_substeps,
+        "wall_seconds": p.wall_seconds,
         "file": file,
     });
     if with_poincare {
