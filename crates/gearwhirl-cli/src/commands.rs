@@ -532,7 +532,7 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
         match a {
             Analysis::Bifurcation { param, values, .. }
             | Analysis::Orbits { param, values, .. } => check_values(&study, param, values)?,
-            Analysis::Simulate { .. } => {}
+            Analysis::Simulate { .. } | Analysis::Section { .. } => {}
         }
     }
     with_model!(study, run_with(args, &study, &text, resume))
@@ -582,6 +582,29 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                     *revolutions_shown,
                 )?);
             }
+            Analysis::Section {
+                name,
+                signal,
+                value,
+                direction,
+                plot,
+                points,
+                dopri,
+            } => {
+                eprintln!(
+                    "{name}: DOPRI5 section {signal} = {value} ({direction:?}) at s = {}",
+                    study.speed_ratio
+                );
+                results.push(section::<M, N>(
+                    &mut out,
+                    name,
+                    study,
+                    (signal, *value, *direction),
+                    plot,
+                    *points,
+                    dopri,
+                )?);
+            }
             Analysis::Simulate { name, signals } => {
                 eprintln!("{name}: s = {}", study.speed_ratio);
                 let model: M = study.build()?;
@@ -609,6 +632,83 @@ fn run_with<M: RotorModel<N>, const N: usize>(
         dir.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// A hyperplane Poincaré section by DOPRI5 at the study's operating point.
+fn section<M: RotorModel<N>, const N: usize>(
+    out: &mut OutDir,
+    name: &str,
+    study: &Study,
+    (signal, value, direction): (&str, f64, gearwhirl::integrate::events::Direction),
+    plot: &[String; 2],
+    points: usize,
+    dopri: &gearwhirl::integrate::dopri::DopriConfig,
+) -> Result<Value, Failure> {
+    use gearwhirl::analysis::section::hyperplane_section;
+    let model: M = study.build()?;
+    let x0 = study.initial_state_of(&model)?;
+    let idx = indices::<M, N>(&[signal.to_string()])[0];
+    let tau = std::f64::consts::TAU;
+    let st = &study.response;
+    let r = hyperplane_section(
+        &model,
+        x0,
+        st.transient_revolutions as f64 * tau,
+        st.recorded_revolutions as f64 * tau,
+        (idx, value, direction),
+        points,
+        dopri,
+        st.divergence_bound,
+    );
+    let status = if r.transient.status.is_ok() {
+        &r.report.status
+    } else {
+        &r.transient.status
+    };
+    let mut summary = json!({
+        "kind": "section",
+        "name": name,
+        "status": status.label(),
+        "status_detail": if status.is_ok() { String::new() } else { status.to_string() },
+        "points": r.points.len(),
+        "accepted_steps": r.transient.accepted_steps + r.report.accepted_steps,
+        "rejected_steps": r.transient.rejected_steps + r.report.rejected_steps,
+    });
+    if r.is_ok() {
+        let names = M::state_names();
+        let mut header = vec!["tau"];
+        header.extend(names.iter());
+        let mut flat = Vec::with_capacity(r.points.len() * (N + 1));
+        for p in &r.points {
+            flat.push(p.t);
+            flat.extend_from_slice(&p.x);
+        }
+        let csv = format!("{name}.csv");
+        out.csv_flat(&csv, &header, &flat)?;
+        summary["file"] = json!(csv);
+        let pair = indices::<M, N>(&plot[..]);
+        let pts: Vec<(f64, f64)> = r
+            .points
+            .iter()
+            .map(|p| (p.x[pair[0]], p.x[pair[1]]))
+            .collect();
+        let title = format!(
+            "Hyperplane section {signal} = {value} ({direction:?}), s = {}, DOPRI5 rtol {:.0e}",
+            study.speed_ratio, dopri.rtol
+        );
+        let paths = figures::section(
+            &out.dir,
+            name,
+            &title,
+            (names[pair[0]], names[pair[1]]),
+            pts,
+            study,
+        )?;
+        out.figures(&paths);
+    } else {
+        eprintln!("{name}: {status}");
+    }
+    Ok(summary)
 }
 
 /// Orbit/Poincaré panels at a list of values (run in parallel, collected in order).

@@ -42,7 +42,16 @@ fn write(dir: &Path, stem: &str, fig: &Figure, study: &Study) -> Result<Vec<Path
 }
 
 fn label(names: &[&str], i: usize) -> String {
-    format!("{} / C", names[i])
+    unit_label(names[i])
+}
+
+/// Axis label of a state: positions in units of C, velocities (names `d…`) in C per unit τ.
+fn unit_label(name: &str) -> String {
+    if name.starts_with('d') {
+        format!("{name} / (C per unit τ)")
+    } else {
+        format!("{name} / C")
+    }
 }
 
 /// Hann-windowed amplitude spectra of recorded signals, frequency in multiples of the spin
@@ -277,5 +286,25 @@ pub fn orbits<const N: usize>(
     fig.title = Some(format!(
         "Orbits (last {revolutions_shown} revolutions) and stroboscopic Poincaré points"
     ));
+    write(dir, name, &fig, study)
+}
+
+/// A scatter of two state components at the crossings of a hyperplane section.
+pub fn section(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    (xn, yn): (&str, &str),
+    points: Vec<(f64, f64)>,
+    study: &Study,
+) -> Result<Vec<PathBuf>, Failure> {
+    use gearwhirl_plot::{colors, Marker, Panel, Series};
+    let panel = Panel::new("", unit_label(xn), unit_label(yn)).with_series(
+        Series::points("", points)
+            .with_color(colors::RED)
+            .with_marker(Marker::Dot),
+    );
+    let mut fig = Figure::new(vec![panel], 1);
+    fig.title = Some(title.to_string());
     write(dir, name, &fig, study)
 }

@@ -284,7 +284,8 @@ fn run_writes_data_figures_and_manifest() {
         "preset = \"water-gear-rotor\"\n[integration]\ntransient_revolutions = 20\nrecorded_revolutions = 5\n\
          [[analysis]]\nkind = \"bifurcation\"\nparam = \"xi_r\"\nfrom = 0.02\nto = 0.2\nsteps = 3\ncontinuation = \"both\"\n\
          [[analysis]]\nkind = \"orbits\"\nvalues = [0.5, 2.0]\nrevolutions_shown = 3\n\
-         [[analysis]]\nkind = \"simulate\"\n",
+         [[analysis]]\nkind = \"simulate\"\n\
+         [[analysis]]\nkind = \"section\"\nsignal = \"x_j\"\nvalue = -0.1\npoints = 3\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -312,6 +313,8 @@ fn run_writes_data_figures_and_manifest() {
         "simulate-orbits.png",
         "simulate-spectrum.png",
         "simulate-series.npy",
+        "section-x_j.csv",
+        "section-x_j.png",
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
@@ -330,5 +333,12 @@ fn run_writes_data_figures_and_manifest() {
     );
     assert!(bif["points"][0]["status"].is_string());
     assert!(m["gearwhirl_version"].is_string());
+    let sec = &m["results"][3];
+    assert_eq!(sec["kind"], "section");
+    assert_eq!(
+        sec["status"], "stopped",
+        "stops after the 3 requested crossings"
+    );
+    assert_eq!(sec["points"], 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }

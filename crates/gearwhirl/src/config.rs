@@ -338,6 +338,33 @@ pub enum RawAnalysis {
         #[serde(default = "default_orbit_revs")]
         revolutions_shown: u32,
     },
+    /// A hyperplane Poincaré section (`signal = value`, crossed in `direction`) by DOPRI5 at the
+    /// study's operating point, after `integration.transient_revolutions`, for up to
+    /// `integration.recorded_revolutions` or `points` crossings.
+    Section {
+        /// File-name stem (default `section-<signal>`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// The state whose level defines the plane.
+        signal: String,
+        /// The level (units of C, or C per unit τ for velocities).
+        value: f64,
+        /// `rising` (default), `falling` or `either`.
+        #[serde(default = "default_direction")]
+        direction: String,
+        /// Two state names plotted against each other at the crossings (default x_b, dx_b).
+        #[serde(default = "default_section_plot")]
+        plot: Vec<String>,
+        /// Largest number of crossings recorded (default 500).
+        #[serde(default = "default_section_points")]
+        points: usize,
+        /// DOPRI5 relative tolerance (default 1e-9).
+        #[serde(default = "default_rtol")]
+        rtol: f64,
+        /// DOPRI5 absolute tolerance (default 1e-11).
+        #[serde(default = "default_atol")]
+        atol: f64,
+    },
     /// Time series, section and spectra at the study's operating point.
     Simulate {
         /// File-name stem (default `simulate`).
@@ -354,6 +381,21 @@ fn default_continuation() -> Continuation {
 }
 fn default_signals() -> Vec<String> {
     vec!["x_b".into(), "x_g".into(), "x_r".into()]
+}
+fn default_direction() -> String {
+    "rising".into()
+}
+fn default_section_plot() -> Vec<String> {
+    vec!["x_b".into(), "dx_b".into()]
+}
+fn default_section_points() -> usize {
+    500
+}
+fn default_rtol() -> f64 {
+    1e-9
+}
+fn default_atol() -> f64 {
+    1e-11
 }
 fn default_param() -> String {
     "s".into()
@@ -397,6 +439,23 @@ pub enum Analysis {
         values: Vec<f64>,
         /// Revolutions of orbit drawn.
         revolutions_shown: u32,
+    },
+    /// Hyperplane section by DOPRI5.
+    Section {
+        /// File stem.
+        name: String,
+        /// Plane signal (state name).
+        signal: String,
+        /// Plane level.
+        value: f64,
+        /// Crossing direction.
+        direction: crate::integrate::events::Direction,
+        /// Plotted pair (state names).
+        plot: [String; 2],
+        /// Largest number of crossings.
+        points: usize,
+        /// DOPRI5 settings.
+        dopri: crate::integrate::dopri::DopriConfig,
     },
     /// Time series + section + spectra.
     Simulate {
@@ -826,6 +885,59 @@ impl RawStudy {
                         param,
                         values: values.clone(),
                         revolutions_shown: *revolutions_shown,
+                    }
+                }
+                RawAnalysis::Section {
+                    name,
+                    signal,
+                    value,
+                    direction,
+                    plot,
+                    points,
+                    rtol,
+                    atol,
+                } => {
+                    use crate::integrate::events::Direction;
+                    signal_indices(&at("signal"), std::slice::from_ref(signal))?;
+                    require_finite(&at("value"), *value)?;
+                    let direction =
+                        match direction.as_str() {
+                            "rising" => Direction::Rising,
+                            "falling" => Direction::Falling,
+                            "either" => Direction::Either,
+                            other => return Err(InputError::invalid(
+                                at("direction"),
+                                format!(
+                                    "unknown direction `{other}`; allowed: rising, falling, either"
+                                ),
+                            )),
+                        };
+                    if plot.len() != 2 {
+                        return Err(InputError::invalid(
+                            at("plot"),
+                            "give exactly two state names",
+                        ));
+                    }
+                    signal_indices(&at("plot"), plot)?;
+                    if *points == 0 {
+                        return Err(InputError::range(at("points"), points, ">= 1"));
+                    }
+                    let dopri = crate::integrate::dopri::DopriConfig {
+                        rtol: *rtol,
+                        atol: *atol,
+                        ..Default::default()
+                    };
+                    dopri
+                        .validate()
+                        .map_err(|e| InputError::invalid(at("rtol/atol"), e.to_string()))?;
+                    Analysis::Section {
+                        name: name.clone().unwrap_or_else(|| format!("section-{signal}")),
+                        signal: signal.clone(),
+                        value: *value,
+                        direction,
+                        plot: [plot[0].clone(), plot[1].clone()],
+                        points: *points,
+                        dopri,
                     }
                 }
                 RawAnalysis::Simulate { name, signals } => Analysis::Simulate {

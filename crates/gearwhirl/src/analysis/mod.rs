@@ -2,4 +2,5 @@
 pub mod bifurcation;
 pub mod equilibrium;
 pub mod response;
+pub mod section;
 pub mod spectrum;
