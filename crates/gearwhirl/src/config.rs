@@ -512,6 +512,7 @@ impl SweepParameter {
             "xi_b" => SweepParameter::DampingRatio('b'),
             "xi_j" => SweepParameter::DampingRatio('j'),
             "xi_g" => SweepParameter::DampingRatio('g'),
+            "xi_m" => SweepParameter::DampingRatio('m'),
             other => {
                 let path = if other.contains('.') {
                     other.to_string()
@@ -556,7 +557,7 @@ impl SweepParameter {
 
 /// What a sweep parameter may be.
 pub fn sweep_parameter_help() -> &'static str {
-    "a parameter is `s` (speed ratio), `xi_r` (= damping_ratio), `xi_b`, `xi_j`, `xi_g`, a \
+    "a parameter is `s` (speed ratio), `xi_r` (= damping_ratio), `xi_b`, `xi_j`, `xi_g`, `xi_m`, a \
      [parameters] key such as `unbalance_m`, or a dotted path such as `model.contact_ratio`"
 }
 
@@ -670,8 +671,12 @@ impl RawStudy {
                     }
                 };
                 let c = 2.0 * value * p.rotor_mass_kg * wn;
+                // ξ_m = c_m/(2 m_r ω_n) with c_m = 2ζ_m√(k_m0 m_e): the mesh is set through ζ_m.
+                let zeta_m =
+                    c / (2.0 * (p.mesh_stiffness_n_per_m * p.equivalent_mesh_mass_kg()).sqrt());
                 let p = &mut r.parameters;
                 match body {
+                    'm' => p.mesh_damping_ratio = zeta_m,
                     'b' => p.housing_damping_ns_per_m = c,
                     'j' => p.journal_damping_ns_per_m = c,
                     'g' => p.gear_support_damping_ns_per_m = c,
@@ -900,18 +905,19 @@ impl RawStudy {
                     use crate::integrate::events::Direction;
                     signal_indices(&at("signal"), std::slice::from_ref(signal))?;
                     require_finite(&at("value"), *value)?;
-                    let direction =
-                        match direction.as_str() {
-                            "rising" => Direction::Rising,
-                            "falling" => Direction::Falling,
-                            "either" => Direction::Either,
-                            other => return Err(InputError::invalid(
+                    let direction = match direction.as_str() {
+                        "rising" => Direction::Rising,
+                        "falling" => Direction::Falling,
+                        "either" => Direction::Either,
+                        other => {
+                            return Err(InputError::invalid(
                                 at("direction"),
                                 format!(
                                     "unknown direction `{other}`; allowed: rising, falling, either"
                                 ),
-                            )),
-                        };
+                            ))
+                        }
+                    };
                     if plot.len() != 2 {
                         return Err(InputError::invalid(
                             at("plot"),
@@ -1164,6 +1170,13 @@ mod tests {
             .unwrap();
         let xi = d.model().unwrap().groups().xi_r;
         assert!((xi - 0.2).abs() < 1e-14, "{xi}");
+        let m = raw
+            .with_parameter(&SweepParameter::parse("xi_m").unwrap(), 0.08)
+            .unwrap()
+            .validate()
+            .unwrap();
+        let xi_m = m.model().unwrap().groups().xi_m;
+        assert!((xi_m - 0.08).abs() < 1e-14, "{xi_m}");
         let u = raw
             .with_parameter(&SweepParameter::parse("unbalance_m").unwrap(), 2e-5)
             .unwrap();
