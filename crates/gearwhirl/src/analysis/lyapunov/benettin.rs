@@ -209,13 +209,8 @@ where
 {
     const { assert!(M == 2 * N, "benettin_flow: M must be 2N (the stacked pair)") };
     settings.validate()?;
-    super::require_positive("step", integrator.step)?;
-    if !t0.is_finite() {
-        return Err(LyapunovError::NonPositive {
-            field: "t0 (must be finite)",
-            value: t0,
-        });
-    }
+    super::validate_integrator(integrator)?;
+    super::require_finite("t0", t0)?;
     require_finite_state("initial", t0, &x0)?;
 
     let pair = Pair::<S, N> { sys };

@@ -1,6 +1,7 @@
 //! Lyapunov exponents from the equations of motion.
 //!
-//! Two estimators, each for flows ([`DynamicalSystem`]) and maps ([`DiscreteMap`]):
+//! Two estimators, each for flows ([`DynamicalSystem`](crate::system::DynamicalSystem)) and maps
+//! ([`DiscreteMap`](crate::system::DiscreteMap)):
 //!
 //! - **Largest exponent by two-trajectory renormalisation** (Benettin et al. 1980):
 //!   [`benettin_flow`], [`benettin_map`]. A reference and a perturbed trajectory, `d₀` apart,
@@ -84,7 +85,7 @@ pub use benettin::{benettin_flow, benettin_map};
 pub use jacobian::{finite_difference_jacobian, finite_difference_map_jacobian};
 pub use qr::{spectrum_flow, spectrum_map};
 
-use crate::integrate::rk4::Rk4Mode;
+use crate::integrate::rk4::{Rk4Config, Rk4Mode};
 use crate::integrate::RunStatus;
 use std::f64::consts::TAU;
 use std::fmt;
@@ -384,6 +385,14 @@ pub enum LyapunovError {
         /// Its value.
         value: f64,
     },
+    /// A setting that must be finite is not (the start time).
+    #[error("`{field}` = {value} must be finite")]
+    NotFinite {
+        /// Name of the setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// A state component became NaN or infinite.
     #[error("component {index} of the {trajectory} state is not finite at t = {t}")]
     NonFiniteState {
@@ -430,6 +439,24 @@ fn require_positive(field: &'static str, value: f64) -> Result<(), LyapunovError
     } else {
         Err(LyapunovError::NonPositive { field, value })
     }
+}
+
+fn require_finite(field: &'static str, value: f64) -> Result<(), LyapunovError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(LyapunovError::NotFinite { field, value })
+    }
+}
+
+/// Checks the flow integrator's settings: a positive step and, when sub-stepped, a positive
+/// tolerance.
+fn validate_integrator(integrator: &Rk4Config) -> Result<(), LyapunovError> {
+    require_positive("step", integrator.step)?;
+    if let Rk4Mode::SubStepped { tolerance, .. } = integrator.mode {
+        require_positive("tolerance", tolerance)?;
+    }
+    Ok(())
 }
 
 fn require_count(field: &'static str, value: u64) -> Result<(), LyapunovError> {

@@ -249,12 +249,7 @@ where
 {
     settings.validate()?;
     super::require_positive("step", step)?;
-    if !t0.is_finite() {
-        return Err(LyapunovError::NonPositive {
-            field: "t0 (must be finite)",
-            value: t0,
-        });
-    }
+    super::require_finite("t0", t0)?;
     require_finite_state("initial", t0, &x0)?;
     let h = step;
     let k = settings.reorthonormalisation_interval as u64;

@@ -77,8 +77,10 @@ fn lorenz_spectrum_fast() {
     assert_eq!(s.nonsmooth_handling, NONSMOOTH_ANALYTIC_JACOBIAN);
     assert_eq!(s.jacobian_evaluations.finite_difference, 0);
     assert!(s.per_revolution.is_none());
-    // Kaplan–Yorke from the estimated spectrum, against Sprott's 2.062.
-    assert!((s.kaplan_yorke_dimension - 2.062).abs() < 0.01);
+    // Kaplan–Yorke from the estimated spectrum, against Sprott's 2.062: D_KY − 2 = λ₁/|λ₃|
+    // carries λ₁'s relative error (3 % of 0.062 ≈ 0.002), plus λ₂/|λ₃| ≤ 0.002: 0.005.
+    const KAPLAN_YORKE_ABS: f64 = 0.005;
+    assert!((s.kaplan_yorke_dimension - 2.062).abs() < KAPLAN_YORKE_ABS);
 }
 
 /// Oracle: as [`lorenz_spectrum_fast`], with the tolerances of reference-values §1 for
@@ -148,9 +150,11 @@ fn lorenz_benettin_agrees_with_qr() {
     assert_eq!(b.nonsmooth_handling, NONSMOOTH_TWO_TRAJECTORY);
     assert_eq!(b.unit, "1/t (per unit time)");
     assert!(b.per_revolution.is_none());
-    // The convergence record ends at the full measured time with the final estimate.
+    // The convergence record ends at the full measured time (5 000 intervals of 10 × 0.01,
+    // rounded in the product only: 1e-9) with the final estimate.
+    const TIME_ROUNDING: f64 = 1e-9;
     let (t_last, l_last) = *b.convergence.last().unwrap();
-    assert!((t_last - 500.0).abs() < 1e-9 && l_last == b.mle);
+    assert!((t_last - 500.0).abs() < TIME_ROUNDING && l_last == b.mle);
 }
 
 fn rossler_qr(measured_time: f64) -> LyapunovSpectrum {
@@ -571,7 +575,7 @@ fn rotor_period_one_has_negative_mle() {
     assert!(e.mle.is_finite() && e.mle < 0.0, "{e}");
     assert_eq!(e.unit, "1/τ (per unit dimensionless time)");
     assert_eq!(e.per_revolution_unit.as_deref(), Some(PER_REVOLUTION));
-    assert!((e.per_revolution.unwrap() - TAU * e.mle).abs() < 1e-15 * e.mle.abs().max(1.0));
+    assert_eq!(e.per_revolution, Some(e.mle * TAU));
     assert_eq!(e.nonsmooth_handling, NONSMOOTH_TWO_TRAJECTORY);
     assert_eq!(e.convergence.len(), 100);
 }
@@ -731,6 +735,31 @@ fn errors_name_the_field() {
     eprintln!("divergence error: {}", e.unwrap_err());
     let e = spectrum_flow(&Decay(-1.0), 0.0, [1.0], 0.01, &q);
     assert!(matches!(e, Err(LyapunovError::Diverged { .. })), "{e:?}");
+    // A non-finite start time and a non-positive sub-step tolerance.
+    assert!(matches!(
+        spectrum_flow(&Decay(1.0), f64::INFINITY, [1.0], 0.01, &q),
+        Err(LyapunovError::NotFinite { field: "t0", .. })
+    ));
+    let e = benettin_flow::<_, 1, 2>(
+        &Decay(1.0),
+        0.0,
+        [1.0],
+        &Rk4Config {
+            step: 0.01,
+            mode: Rk4Mode::SubStepped {
+                tolerance: 0.0,
+                max_substeps: 64,
+            },
+        },
+        &ok,
+    );
+    assert!(matches!(
+        e,
+        Err(LyapunovError::NonPositive {
+            field: "tolerance",
+            ..
+        })
+    ));
     // A contraction by e^{−1000} within one interval underflows the separation.
     let e = benettin_flow::<_, 1, 2>(
         &Decay(1000.0),
@@ -752,12 +781,14 @@ fn errors_name_the_field() {
 /// hand-computed cases, including unsorted input.
 #[test]
 fn kaplan_yorke_cases() {
-    // 2 + 0.9056/14.5723 and 1 + 0.41922/1.62319, to rounding.
-    assert!((kaplan_yorke_dimension(&[0.9056, 0.0, -14.5723]) - 2.062_145_303).abs() < 1e-9);
-    assert!((kaplan_yorke_dimension(&[-1.62319, 0.41922]) - 1.258_269_211).abs() < 1e-9);
+    /// The expected values are written to 10 digits; the formula is one division.
+    const DIGITS: f64 = 1e-9;
+    // 2 + 0.9056/14.5723 (Lorenz: 2.062) and 1 + 0.41922/1.62319 (Hénon: 1.2583).
+    assert!((kaplan_yorke_dimension(&[0.9056, 0.0, -14.5723]) - 2.062_145_303).abs() < DIGITS);
+    assert!((kaplan_yorke_dimension(&[-1.62319, 0.41922]) - 1.258_269_211).abs() < DIGITS);
     assert_eq!(kaplan_yorke_dimension(&[-0.1, -0.2]), 0.0);
     assert_eq!(kaplan_yorke_dimension(&[0.1, 0.2]), 2.0);
-    assert!((kaplan_yorke_dimension(&[0.5, -1.0]) - 1.5).abs() < 1e-15);
+    assert_eq!(kaplan_yorke_dimension(&[0.5, -1.0]), 1.5);
 }
 
 /// Oracle: the units rule. With the spin-angle time base the spectrum is also reported per
@@ -778,4 +809,86 @@ fn spin_angle_results_are_also_per_revolution() {
     }
     assert_eq!(s.unit, "1/τ (per unit dimensionless time)");
     assert_eq!(s.per_revolution_unit.as_deref(), Some(PER_REVOLUTION));
+}
+
+/// QR spectrum of the seed-000 rotor (no analytic Jacobian: finite differences of the
+/// piecewise right-hand side) with plain fixed-step RK4 at Δτ = π/300.
+fn rotor_qr(s: f64, transient_revolutions: u64, measured_revolutions: u64) -> LyapunovSpectrum {
+    let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), s).unwrap();
+    let settings = QrSettings {
+        reorthonormalisation_interval: 600,
+        transient_intervals: transient_revolutions,
+        measured_intervals: measured_revolutions,
+        jacobian: JacobianSource::Analytic,
+        record_every: 10,
+        time_base: TimeBase::SpinAngle,
+    };
+    spectrum_flow(&m, 0.0, m.default_initial_state(), TAU / 600.0, &settings).unwrap()
+}
+
+/// Oracle: the two estimators of this module on the rotor at s = 1.0 (period-1): the QR λ₁
+/// (finite-difference Jacobian, kinks not located) must agree with the two-trajectory MLE
+/// (no Jacobian) and be negative. Short runs (50 + 50 revolutions of QR, 100 + 100 of
+/// Benettin), so the tolerance is the O(1)/T start-up term of a 50-revolution run.
+#[test]
+fn rotor_qr_lambda1_agrees_with_benettin_at_s1() {
+    /// Both estimates carry an O(1)/T term; with T = 50·2π ≈ 314 that is ~3e-3 per τ.
+    const AGREEMENT_ABS: f64 = 5e-3;
+    let clock = std::time::Instant::now();
+    let q = rotor_qr(1.0, 50, 50);
+    let secs = clock.elapsed().as_secs_f64();
+    let (b, _) = rotor_mle(1.0);
+    eprintln!(
+        "rotor s = 1.0 QR: {q}\n  per revolution {:?}\n  ({secs:.2} s wall); Benettin {:.6}; \
+         stability ratio {:.3}",
+        q.per_revolution.as_ref().map(|v| v[0]),
+        b.mle,
+        q.max_stability_ratio
+    );
+    assert!(q.exponents[0] < 0.0);
+    assert!((q.exponents[0] - b.mle).abs() < AGREEMENT_ABS);
+    assert_eq!(q.nonsmooth_handling, NONSMOOTH_PIECEWISE_JACOBIAN);
+    assert_eq!(q.jacobian_evaluations.analytic, 0);
+    assert!(q.max_stability_ratio < 1.0);
+}
+
+/// Longer rotor runs, for the record: 800 transient + 1000 measured revolutions (spec §7.3's
+/// transient) at s = 1.0 and 2.0, two-trajectory with sub-stepped RK4, plus plain RK4 at
+/// s = 1.0. Asserts the sign at s = 1.0 and finiteness at s = 2.0; prints the values. Run
+/// with `cargo test -p gearwhirl --release --lib lyapunov -- --ignored --nocapture`.
+#[test]
+#[ignore = "long rotor runs (1 800 revolutions each): cargo test -p gearwhirl --release --lib lyapunov -- --ignored"]
+fn rotor_mle_long_runs() {
+    for (s, mode) in [
+        (1.0, Rk4Mode::default()),
+        (1.0, Rk4Mode::Plain { probe_interval: 64 }),
+        (2.0, Rk4Mode::default()),
+    ] {
+        let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), s).unwrap();
+        let rk4 = Rk4Config {
+            step: TAU / 600.0,
+            mode,
+        };
+        let settings = BenettinSettings::revolutions(600, 800, 1000);
+        let clock = std::time::Instant::now();
+        let e = benettin_flow::<_, 18, 36>(&m, 0.0, m.default_initial_state(), &rk4, &settings)
+            .unwrap();
+        let secs = clock.elapsed().as_secs_f64();
+        let tail: Vec<f64> = e
+            .convergence
+            .iter()
+            .rev()
+            .step_by(100)
+            .map(|c| c.1)
+            .collect();
+        eprintln!(
+            "rotor s = {s} ({mode:?}) long: {e}\n  running estimate every 100 rev from the end: \
+             {tail:.5?}\n  integrator {:?} ({secs:.2} s wall)",
+            e.integrator
+        );
+        assert!(e.mle.is_finite());
+        if s == 1.0 {
+            assert!(e.mle < 0.0);
+        }
+    }
 }
