@@ -755,6 +755,147 @@ fn orbits<M: RotorModel<N>, const N: usize>(
     Ok(json!({ "kind": "orbits", "name": name, "parameter": param.short(), "points": summaries }))
 }
 
+/// `gearwhirl lyapunov` on a model: Benettin MLE (renormalised once per revolution over
+/// `integration.recorded_revolutions` after `transient_revolutions`), and with `--spectrum` the
+/// QR spectrum (re-orthonormalised ten times per revolution, finite-difference Jacobian).
+pub fn lyapunov(args: &StudyArgs, spectrum: bool, separation: f64) -> Result<ExitCode, Failure> {
+    let (study, text) = load(args)?;
+    if !(separation.is_finite() && separation > 0.0 && separation < 1.0) {
+        return Err(Failure::Input(format!(
+            "--separation = {separation} is out of range: allowed (0, 1) (units of C)"
+        )));
+    }
+    if study.is_extended() {
+        lyapunov_with::<WaterGearRotorExtended, EXTENDED_STATES, { 2 * EXTENDED_STATES }>(
+            args, &study, &text, spectrum, separation,
+        )
+    } else {
+        const S: usize = gearwhirl::model::water_gear_rotor::STATES;
+        lyapunov_with::<WaterGearRotor, S, { 2 * S }>(args, &study, &text, spectrum, separation)
+    }
+}
+
+fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
+    args: &StudyArgs,
+    study: &Study,
+    text: &str,
+    spectrum: bool,
+    separation: f64,
+) -> Result<ExitCode, Failure> {
+    use gearwhirl::analysis::lyapunov::{
+        benettin_flow, spectrum_flow, BenettinSettings, JacobianSource, QrSettings, TimeBase,
+    };
+    use gearwhirl::integrate::rk4::Rk4Config;
+    let clock = Instant::now();
+    let model: M = study.build()?;
+    let x0 = study.initial_state_of(&model)?;
+    let st = &study.response;
+    let cfg = Rk4Config {
+        step: st.step(),
+        mode: st.mode,
+    };
+    let mut bs = BenettinSettings::revolutions(
+        st.steps_per_revolution,
+        st.transient_revolutions as u64,
+        st.recorded_revolutions as u64,
+    );
+    bs.initial_separation = separation;
+    bs.time_base = TimeBase::SpinAngle;
+    eprintln!(
+        "Benettin MLE at s = {}: {} + {} revolutions, renormalised every revolution",
+        study.speed_ratio, st.transient_revolutions, st.recorded_revolutions
+    );
+    let est = benettin_flow::<M, N, N2>(&model, 0.0, x0, &cfg, &bs)
+        .map_err(|e| Failure::Compute(format!("Lyapunov exponent: {e}")))?;
+    let mut summary = json!({
+        "speed_ratio": study.speed_ratio,
+        "mle": est.mle,
+        "unit": est.unit,
+        "mle_per_revolution": est.per_revolution,
+        "per_revolution_unit": est.per_revolution_unit,
+        "method": est.method,
+        "nonsmooth_handling": est.nonsmooth_handling,
+        "initial_separation": separation,
+        "revolutions_measured": st.recorded_revolutions,
+    });
+    let mut spec = None;
+    if spectrum {
+        let per_rev = 10u32.min(st.steps_per_revolution).max(1);
+        let interval = (st.steps_per_revolution / per_rev).max(1);
+        let qs = QrSettings {
+            reorthonormalisation_interval: interval,
+            transient_intervals: st.transient_revolutions as u64 * per_rev as u64,
+            measured_intervals: st.recorded_revolutions as u64 * per_rev as u64,
+            jacobian: JacobianSource::FiniteDifference,
+            record_every: per_rev as u64,
+            time_base: TimeBase::SpinAngle,
+        };
+        eprintln!(
+            "QR spectrum ({N} exponents, fixed RK4 step Δτ = {:.6})",
+            st.step()
+        );
+        let sp = spectrum_flow(&model, 0.0, x0, st.step(), &qs)
+            .map_err(|e| Failure::Compute(format!("Lyapunov spectrum: {e}")))?;
+        summary["spectrum"] = json!(sp.exponents);
+        summary["spectrum_unit"] = json!(sp.unit);
+        summary["spectrum_per_revolution"] = json!(sp.per_revolution);
+        summary["spectrum_sum"] = json!(sp.sum);
+        summary["kaplan_yorke_dimension"] = json!(sp.kaplan_yorke_dimension);
+        summary["spectrum_method"] = json!(sp.method);
+        summary["spectrum_nonsmooth_handling"] = json!(sp.nonsmooth_handling);
+        summary["spectrum_max_stability_ratio"] = json!(sp.max_stability_ratio);
+        spec = Some(sp);
+    }
+    if let Some(dir) = &args.out {
+        let mut out = OutDir::create(dir)?;
+        let rows: Vec<Vec<f64>> = est
+            .convergence
+            .iter()
+            .map(|&(t, l)| vec![t / std::f64::consts::TAU, l])
+            .collect();
+        out.csv(
+            "lyapunov-convergence.csv",
+            &["revolution", "mle_per_tau"],
+            &rows,
+        )?;
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
+        let paths = figures::convergence(&out.dir, "lyapunov-convergence", study, pts, &est.unit)?;
+        out.figures(&paths);
+        if let Some(sp) = &spec {
+            let cols: Vec<String> = std::iter::once("revolution".to_string())
+                .chain((1..=N).map(|k| format!("lambda_{k}")))
+                .collect();
+            let cols: Vec<&str> = cols.iter().map(|c| c.as_str()).collect();
+            let rows: Vec<Vec<f64>> = sp
+                .convergence
+                .iter()
+                .map(|(t, l)| {
+                    std::iter::once(t / std::f64::consts::TAU)
+                        .chain(l.iter().copied())
+                        .collect()
+                })
+                .collect();
+            out.csv("lyapunov-spectrum-convergence.csv", &cols, &rows)?;
+        }
+        summary["files"] = json!(out.files.clone());
+        out.manifest(
+            "lyapunov",
+            text,
+            summary.clone(),
+            clock.elapsed().as_secs_f64(),
+        )?;
+    }
+    if args.json {
+        print_json(&summary);
+    } else {
+        eprintln!("{est}");
+        if let Some(sp) = &spec {
+            eprintln!("{sp}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// `gearwhirl keys`: every study key with its default.
 pub fn keys() -> Result<ExitCode, Failure> {
     let text =

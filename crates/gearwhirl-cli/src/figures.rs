@@ -308,3 +308,26 @@ pub fn section(
     fig.title = Some(title.to_string());
     write(dir, name, &fig, study)
 }
+
+/// The running largest-Lyapunov-exponent estimate against revolutions.
+pub fn convergence(
+    dir: &Path,
+    name: &str,
+    study: &Study,
+    points: Vec<(f64, f64)>,
+    unit: &str,
+) -> Result<Vec<PathBuf>, Failure> {
+    use gearwhirl_plot::{colors, Panel, Series};
+    let panel = Panel::new(
+        "",
+        "revolutions measured",
+        format!("running MLE / ({unit})"),
+    )
+    .with_series(Series::line("", points).with_color(colors::BLUE));
+    let mut fig = Figure::new(vec![panel], 1);
+    fig.title = Some(format!(
+        "Largest Lyapunov exponent (Benettin, renormalised every revolution), s = {}",
+        study.speed_ratio
+    ));
+    write(dir, name, &fig, study)
+}

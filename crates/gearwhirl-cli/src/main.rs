@@ -93,6 +93,18 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
+    /// Largest Lyapunov exponent of a model (two-trajectory Benettin), and with --spectrum the
+    /// full spectrum (QR of the tangent dynamics). Exponents per unit τ and per revolution.
+    Lyapunov {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Also compute the full spectrum (QR method, finite-difference Jacobian).
+        #[arg(long)]
+        spectrum: bool,
+        /// Initial separation of the two Benettin trajectories (units of C).
+        #[arg(long, default_value_t = 1e-8)]
+        separation: f64,
+    },
     /// List every study-file key with its default value.
     Keys,
 }
@@ -126,6 +138,11 @@ fn main() -> ExitCode {
             resume,
         } => commands::bifurcation(&study, &param, from, to, steps, continuation, resume),
         Command::Run { study, resume } => commands::run(&study, resume),
+        Command::Lyapunov {
+            study,
+            spectrum,
+            separation,
+        } => commands::lyapunov(&study, spectrum, separation),
         Command::Keys => commands::keys(),
     };
     match result {

@@ -342,3 +342,44 @@ fn run_writes_data_figures_and_manifest() {
     assert_eq!(sec["points"], 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `lyapunov --json` on the model: keys `mle` and `unit`; at the period-1 point s = 1.0 the
+/// largest exponent is negative (oracle: the stroboscopic section is a fixed point there);
+/// with `--spectrum` the spectrum has 18 entries whose first agrees with the Benettin MLE to
+/// 0.01 per unit τ (two independent methods; short runs).
+#[test]
+fn lyapunov_json_on_the_model() {
+    let o = run(&[
+        "lyapunov",
+        "--json",
+        "--spectrum",
+        "--set",
+        "model.speed_ratio=1.0",
+        "--set",
+        "integration.transient_revolutions=60",
+        "--set",
+        "integration.recorded_revolutions=60",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mle = v["mle"].as_f64().unwrap();
+    assert!(
+        mle < 0.0,
+        "period-1 point must have a negative MLE, got {mle}"
+    );
+    assert!(v["unit"].as_str().unwrap().contains("τ"));
+    let sp = v["spectrum"].as_array().unwrap();
+    assert_eq!(sp.len(), 18);
+    assert!(
+        (sp[0].as_f64().unwrap() - mle).abs() < 0.01,
+        "{} vs {mle}",
+        sp[0]
+    );
+    let o = run(&["lyapunov", "--separation", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+}
