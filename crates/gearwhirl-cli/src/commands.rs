@@ -6,6 +6,7 @@ use gearwhirl::analysis::bifurcation::{
     fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
     SweepOptions, SweepPoint,
 };
+use gearwhirl::analysis::classify::{classify, ClassifySettings, ResponseClass};
 use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
 use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
 use gearwhirl::model::water_gear_rotor::WaterGearRotor;
@@ -306,6 +307,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
     values: &[f64],
     continuation: Continuation,
     store: Option<&dyn PointStore>,
+    mle: bool,
 ) -> BifurcationDiagram {
     let branches = if continuation == Continuation::Both {
         2
@@ -327,11 +329,32 @@ fn sweep<M: RotorModel<N>, const N: usize>(
         reliability_tolerance: study.tolerance,
         parallel: true,
         // Everything that determines a point: the study (with its --sets) and the parameter.
-        fingerprint: fingerprint(&format!("{:?}|{}", study.raw, param.short())),
+        fingerprint: fingerprint(&format!("{:?}|{}|mle={mle}", study.raw, param.short())),
+        mle: mle.then(|| mle_settings(study)),
     };
     let d = run_sweep(&param.short(), values, build, &study.response, &opts);
     bar.finish_and_clear();
     d
+}
+
+/// Benettin settings of a sweep's per-point exponent: renormalised every revolution, 10
+/// revolutions of alignment, then `recorded_revolutions` measured, per unit τ.
+fn mle_settings(study: &Study) -> gearwhirl::analysis::lyapunov::BenettinSettings {
+    let st = &study.response;
+    let mut bs = gearwhirl::analysis::lyapunov::BenettinSettings::revolutions(
+        st.steps_per_revolution,
+        10,
+        st.recorded_revolutions as u64,
+    );
+    bs.time_base = gearwhirl::analysis::lyapunov::TimeBase::SpinAngle;
+    bs
+}
+
+/// The class of a sweep point from its section (x_b, x_g, x_r) and exponent.
+fn class_of(p: &SweepPoint) -> Option<ResponseClass> {
+    p.status
+        .is_ok()
+        .then(|| classify(&p.section, &[0, 4, 6], p.mle, &ClassifySettings::default()))
 }
 
 /// Validates every sweep value up front so that bad input produces no output at all.
@@ -356,6 +379,9 @@ fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value 
         "max_error_estimate": p.max_error_estimate,
         "max_substeps": p.max_substeps,
         "wall_seconds": p.wall_seconds,
+        "mle": p.mle,
+        "mle_unit": p.mle.map(|_| "1/τ (per unit dimensionless time)"),
+        "class": class_of(p).map(|c| c.name()),
         "file": file,
     });
     if with_poincare {
@@ -399,7 +425,7 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
         .iter()
         .map(|p| {
             format!(
-                "{:?},{},{},{},{},{:?},{},\"{}\"",
+                "{:?},{},{},{},{},{:?},{},{},{},\"{}\"",
                 p.value,
                 p.branch.name(),
                 p.index,
@@ -407,6 +433,8 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
                 p.status.reliable,
                 p.max_error_estimate,
                 p.max_substeps,
+                p.mle.map(|m| format!("{m:?}")).unwrap_or_default(),
+                class_of(p).map(|c| c.name()).unwrap_or_default(),
                 p.status.detail.replace('"', "'")
             )
         })
@@ -414,7 +442,7 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
     out.text(
         &format!("{name}-status.csv"),
         &format!(
-            "value,branch,point,status,reliable,max_error_estimate,max_substeps,detail\n{}\n",
+            "value,branch,point,status,reliable,max_error_estimate,max_substeps,mle_per_tau,class,detail\n{}\n",
             status_rows.join("\n")
         ),
     )?;
@@ -449,6 +477,7 @@ pub fn bifurcation(
     steps: usize,
     continuation: ContinuationArg,
     resume: bool,
+    mle: bool,
 ) -> Result<ExitCode, Failure> {
     let (study, text) = load(args)?;
     let param = SweepParameter::parse(param)?;
@@ -457,7 +486,7 @@ pub fn bifurcation(
     let c = continuation_of(continuation);
     with_model!(
         study,
-        bifurcation_with(args, &study, &text, &param, &values, c, resume)
+        bifurcation_with(args, &study, &text, &param, &values, c, resume, mle)
     )
 }
 
@@ -469,6 +498,7 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize>(
     values: &[f64],
     continuation: Continuation,
     resume: bool,
+    mle: bool,
 ) -> Result<ExitCode, Failure> {
     let clock = Instant::now();
     let dir = default_out(args, "bifurcation");
@@ -483,7 +513,7 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize>(
         values[values.len() - 1]
     );
     warn_if_not_stroboscopic(&study.build::<M, N>()?);
-    let d = sweep::<M, N>(study, param, values, continuation, Some(&store));
+    let d = sweep::<M, N>(study, param, values, continuation, Some(&store), mle);
     let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
     let summary = write_bifurcation::<M, N>(&mut out, &name, param, &d, &signals, study)?;
     out.manifest(
@@ -557,10 +587,11 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                 values,
                 continuation,
                 signals,
+                mle,
             } => {
                 eprintln!("{name}: {} over {} values", param.label(), values.len());
                 let store = store_for(&dir, name, resume)?;
-                let d = sweep::<M, N>(study, param, values, *continuation, Some(&store));
+                let d = sweep::<M, N>(study, param, values, *continuation, Some(&store), *mle);
                 let signals = indices::<M, N>(signals);
                 results.push(write_bifurcation::<M, N>(
                     &mut out, name, param, &d, &signals, study,

@@ -2,13 +2,14 @@
 
 use crate::Failure;
 use gearwhirl::analysis::bifurcation::{BifurcationDiagram, Branch, Continuation};
+use gearwhirl::analysis::classify::{classify, ClassifySettings, ResponseClass};
 use gearwhirl::analysis::response::Response;
 use gearwhirl::analysis::spectrum::{amplitude_spectrum, Spectrum, Window};
 use gearwhirl::config::{FigureFormat, Study, SweepParameter};
 use gearwhirl::integrate::observers::Recorder;
 use gearwhirl_plot::{
-    bifurcation_figure, bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure,
-    time_series_figure, write_figure, ClassedPoint, Figure, Format, OrbitBody, OrbitCase, Style,
+    bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure, time_series_figure,
+    write_figure, ClassedPoint, Figure, Format, OrbitBody, OrbitCase, Style,
 };
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
@@ -180,6 +181,10 @@ pub fn simulation_figures<const N: usize>(
     Ok(paths)
 }
 
+fn classes(p: &gearwhirl::analysis::bifurcation::SweepPoint) -> u8 {
+    classify(&p.section, &[0, 4, 6], p.mle, &ClassifySettings::default()).colour_index()
+}
+
 /// Bifurcation diagram: section values of each signal against the parameter; with two
 /// continuation branches, forward and backward in two colours.
 pub fn bifurcation(
@@ -214,23 +219,27 @@ pub fn bifurcation(
             .collect();
         bifurcation_figure_classified(&xlabel, &refs, &["forward sweep", "backward sweep"])
     } else {
-        let panels: Vec<(String, Vec<(f64, f64)>)> = signals
+        // Points coloured by the response class of their parameter value.
+        let panels: Vec<(String, Vec<ClassedPoint>)> = signals
             .iter()
             .map(|&i| {
                 let pts = d
                     .points
                     .iter()
                     .filter(|p| p.status.is_ok())
-                    .flat_map(|p| p.section.iter().map(move |s| (p.value, s[i])))
+                    .flat_map(|p| {
+                        let class = classes(p);
+                        p.section.iter().map(move |s| (p.value, s[i], class))
+                    })
                     .collect();
                 (label(names, i), pts)
             })
             .collect();
-        let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
+        let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
             .iter()
             .map(|(l, p)| (l.as_str(), p.clone()))
             .collect();
-        bifurcation_figure(&xlabel, &refs)
+        bifurcation_figure_classified(&xlabel, &refs, &ResponseClass::COLOUR_NAMES)
     };
     let failed = d.failures();
     fig.title = Some(format!(

@@ -84,6 +84,10 @@ enum Command {
         /// Finish an interrupted sweep: reuse the points already saved in the output folder.
         #[arg(long)]
         resume: bool,
+        /// Also compute the largest Lyapunov exponent of every point (separates quasi-periodic
+        /// from chaotic points; doubles the cost).
+        #[arg(long)]
+        mle: bool,
     },
     /// Run every analysis a study file lists.
     Run {
@@ -136,7 +140,8 @@ fn main() -> ExitCode {
             steps,
             continuation,
             resume,
-        } => commands::bifurcation(&study, &param, from, to, steps, continuation, resume),
+            mle,
+        } => commands::bifurcation(&study, &param, from, to, steps, continuation, resume, mle),
         Command::Run { study, resume } => commands::run(&study, resume),
         Command::Lyapunov {
             study,

@@ -82,6 +82,7 @@ fn sweep(c: &mut Criterion) {
                         reliability_tolerance: 1e-6,
                         parallel: true,
                         fingerprint: 0,
+                        mle: None,
                     };
                     black_box(
                         run_sweep("s", &values, build, &settings, &opts)

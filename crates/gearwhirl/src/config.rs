@@ -323,6 +323,10 @@ pub enum RawAnalysis {
         /// Plotted section signals (default x_b, x_g, x_r).
         #[serde(default = "default_signals")]
         signals: Vec<String>,
+        /// Also compute the largest Lyapunov exponent of every point (doubles the cost),
+        /// which separates quasi-periodic from chaotic points in the classification.
+        #[serde(default)]
+        mle: bool,
     },
     /// Orbit and Poincaré panels at a list of parameter values.
     Orbits {
@@ -428,6 +432,8 @@ pub enum Analysis {
         continuation: Continuation,
         /// Section signals (state names).
         signals: Vec<String>,
+        /// Compute the MLE per point.
+        mle: bool,
     },
     /// Orbit/Poincaré panels.
     Orbits {
@@ -853,6 +859,7 @@ impl RawStudy {
                     steps,
                     continuation,
                     signals,
+                    mle,
                 } => {
                     let param = SweepParameter::parse(param)?;
                     let values = sweep_values(&at(""), *from, *to, *steps)?;
@@ -864,6 +871,7 @@ impl RawStudy {
                         values,
                         continuation: *continuation,
                         signals: signal_indices(&at("signals"), signals)?,
+                        mle: *mle,
                     }
                 }
                 RawAnalysis::Orbits {

@@ -15,9 +15,11 @@
 //! [`PointStore`] every finished point is saved at once, and a resumed sweep only computes the
 //! missing points.
 
+use super::lyapunov::BenettinSettings;
 use super::response::{run_response, ResponseSettings};
+use crate::integrate::rk4::Rk4Config;
 use crate::integrate::RunStatus;
-use crate::system::DynamicalSystem;
+use crate::model::RotorModel;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -127,6 +129,10 @@ pub struct SweepPoint {
     /// only when it matches (so a changed study never picks up stale results).
     #[serde(default)]
     pub fingerprint: u64,
+    /// Largest Lyapunov exponent (per unit τ) from the end of the run, when the sweep asked
+    /// for it ([`SweepOptions::mle`]).
+    #[serde(default)]
+    pub mle: Option<f64>,
 }
 
 /// Serialises a float with NaN as `null` and reads `null` back as NaN (JSON has no NaN).
@@ -258,9 +264,10 @@ fn run_point<S, B, const N: usize>(
     settings: &ResponseSettings,
     reliability_tolerance: f64,
     fingerprint: u64,
+    mle: Option<&BenettinSettings>,
 ) -> SweepPoint
 where
-    S: DynamicalSystem<N>,
+    S: RotorModel<N>,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
     match build(value) {
@@ -280,12 +287,26 @@ where
             max_substeps: 0,
             wall_seconds: 0.0,
             fingerprint,
+            mle: None,
         },
         Ok((sys, x_default)) => {
             let x0 = start.unwrap_or(x_default);
             let r = run_response(&sys, x0, settings);
             let ok = r.report.status.is_ok();
             let reliable = !r.report.unreliable(reliability_tolerance);
+            // The end of the run is on the attractor at τ = 2πn: start the exponent there.
+            let mle = match (ok, mle) {
+                (true, Some(bs)) => {
+                    let cfg = Rk4Config {
+                        step: settings.step(),
+                        mode: settings.mode,
+                    };
+                    sys.largest_lyapunov(0.0, r.report.x, &cfg, bs)
+                        .ok()
+                        .map(|e| e.mle)
+                }
+                _ => None,
+            };
             SweepPoint {
                 index,
                 value,
@@ -306,6 +327,7 @@ where
                 max_substeps: r.report.max_substeps,
                 wall_seconds: r.wall_seconds,
                 fingerprint,
+                mle,
             }
         }
     }
@@ -326,6 +348,9 @@ pub struct SweepOptions<'a> {
     /// Fingerprint of the study (see [`fingerprint`]); saved points with another one are
     /// recomputed on resume.
     pub fingerprint: u64,
+    /// Compute the largest Lyapunov exponent of every ok point with these settings (from the
+    /// point's final state, with the sweep's integrator), or not at all.
+    pub mle: Option<BenettinSettings>,
 }
 
 /// Runs a sweep of `parameter` over `values`. `build(value)` returns the model at that value
@@ -338,10 +363,11 @@ pub fn run_sweep<S, B, const N: usize>(
     opts: &SweepOptions<'_>,
 ) -> BifurcationDiagram
 where
-    S: DynamicalSystem<N>,
+    S: RotorModel<N>,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
     use rayon::prelude::*;
+    let mle = opts.mle.as_ref();
     let tol = opts.reliability_tolerance;
     let fp = opts.fingerprint;
     let matches =
@@ -372,6 +398,7 @@ where
             settings,
             tol,
             fp,
+            mle,
         ))
     };
     let chain = |branch: Branch| -> Vec<SweepPoint> {
@@ -393,7 +420,7 @@ where
                     p
                 }
                 None => finish(run_point(
-                    &build, i, values[i], branch, start, settings, tol, fp,
+                    &build, i, values[i], branch, start, settings, tol, fp, mle,
                 )),
             };
             start = if p.status.is_ok() && p.final_state.len() == N {
@@ -487,6 +514,7 @@ mod tests {
             reliability_tolerance: 1e-6,
             parallel,
             fingerprint: 1,
+            mle: None,
         };
         run_sweep("s", &values, build, &settings(), &opts)
     }
@@ -542,6 +570,7 @@ mod tests {
             &settings(),
             1e-6,
             1,
+            None,
         );
         assert!(again.same_result(fwd[3]));
     }
@@ -577,6 +606,7 @@ mod tests {
                 reliability_tolerance: 1e-6,
                 parallel: true,
                 fingerprint: 1,
+                mle: None,
             };
             let resumed = run_sweep("s", &values, build, &settings(), &opts);
             assert!(same(&full, &resumed), "{c:?}");
@@ -624,6 +654,7 @@ mod tests {
             reliability_tolerance: 1e-6,
             parallel: false,
             fingerprint: 7,
+            mle: None,
         };
         let plain = ResponseSettings {
             mode: crate::integrate::rk4::Rk4Mode::Plain { probe_interval: 0 },
@@ -667,12 +698,37 @@ mod tests {
             reliability_tolerance: 1e-6,
             parallel: false,
             fingerprint: 1,
+            mle: None,
         };
         let d = run_sweep("s", &values, build, &settings(), &opts);
         assert_eq!(d.points[0].status.label, "invalid_input");
         assert!(d.points[0].status.detail.contains("speed_ratio"));
         assert!(d.points[1].status.is_ok());
         assert_eq!(d.failures(), 1);
+    }
+
+    /// Oracle: with `mle` set, each ok point carries the largest exponent: negative at the
+    /// period-1 point s = 1.0, positive at s = 0.33 (chaotic in the default set: 1.2 per unit τ
+    /// in long runs); short runs, so only the signs are asserted.
+    #[test]
+    fn sweep_reports_the_mle_per_point() {
+        let values = [1.0, 0.33];
+        let mut bs = BenettinSettings::revolutions(600, 5, 30);
+        bs.time_base = crate::analysis::lyapunov::TimeBase::SpinAngle;
+        let opts = SweepOptions {
+            continuation: Continuation::None,
+            store: None,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: true,
+            fingerprint: 1,
+            mle: Some(bs),
+        };
+        let d = run_sweep("s", &values, build, &settings(), &opts);
+        let m1 = d.points[0].mle.expect("mle at s = 1");
+        let m033 = d.points[1].mle.expect("mle at s = 0.33");
+        assert!(m1 < 0.0, "{m1}");
+        assert!(m033 > 0.1, "{m033}");
     }
 
     /// linspace includes both ends exactly.
