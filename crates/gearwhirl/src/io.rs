@@ -130,6 +130,179 @@ pub fn write_npy(path: &Path, rows: usize, cols: usize, data: &[f64]) -> std::io
     write_atomic(path, &npy_bytes(rows, cols, data))
 }
 
+/// Reads one column of a measured (or exported) series: a CSV file with a header row (the
+/// column by name, or by 0-based index if `column` is a number), or an NPY file holding a 1-D
+/// or 2-D little-endian `f8`/`f4` array in C order (2-D: the column by 0-based index).
+///
+/// Errors (never a panic, never a NaN result): unreadable or malformed file, a missing column,
+/// a row without that column, a non-numeric or non-finite value (with its row), an empty series.
+pub fn read_series(
+    path: &Path,
+    column: Option<&str>,
+) -> Result<Vec<f64>, crate::error::InputError> {
+    use crate::error::InputError;
+    let field = format!("--data {}", path.display());
+    let bytes = std::fs::read(path)
+        .map_err(|e| InputError::invalid(&field, format!("cannot read: {e}")))?;
+    let values = if bytes.starts_with(b"\x93NUMPY") {
+        read_npy_column(&bytes, column).map_err(|m| InputError::invalid(&field, m))?
+    } else {
+        let text = String::from_utf8(bytes)
+            .map_err(|_| InputError::invalid(&field, "not UTF-8 text (CSV) nor NPY"))?;
+        read_csv_column(&text, column).map_err(|m| InputError::invalid(&field, m))?
+    };
+    if values.is_empty() {
+        return Err(InputError::invalid(&field, "the series is empty"));
+    }
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        return Err(InputError::invalid(
+            &field,
+            format!("value {} at sample {k} is not finite", values[k]),
+        ));
+    }
+    Ok(values)
+}
+
+fn read_csv_column(text: &str, column: Option<&str>) -> Result<Vec<f64>, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+    let (_, header) = lines.next().ok_or("the CSV file has no header row")?;
+    let names: Vec<&str> = header
+        .split(',')
+        .map(|h| h.trim().trim_matches('"'))
+        .collect();
+    let index = match column {
+        None if names.len() == 1 => 0,
+        None => {
+            return Err(format!(
+                "the CSV file has {} columns; choose one with --column (one of: {})",
+                names.len(),
+                names.join(", ")
+            ))
+        }
+        Some(c) => match names.iter().position(|n| *n == c) {
+            Some(i) => i,
+            None => match c.parse::<usize>() {
+                Ok(i) if i < names.len() => i,
+                _ => {
+                    return Err(format!(
+                        "no column `{c}`; columns are: {}",
+                        names.join(", ")
+                    ))
+                }
+            },
+        },
+    };
+    let mut out = Vec::new();
+    for (line_no, line) in lines {
+        let cell = line
+            .split(',')
+            .nth(index)
+            .ok_or_else(|| format!("line {} has no column {}", line_no + 1, names[index]))?;
+        let v: f64 = cell
+            .trim()
+            .trim_matches('"')
+            .parse()
+            .map_err(|_| format!("line {}: `{}` is not a number", line_no + 1, cell.trim()))?;
+        out.push(v);
+    }
+    Ok(out)
+}
+
+fn read_npy_column(b: &[u8], column: Option<&str>) -> Result<Vec<f64>, String> {
+    if b.len() < 10 {
+        return Err("truncated NPY header".into());
+    }
+    let (major, hl, start) = match b[6] {
+        1 => (1, u16::from_le_bytes([b[8], b[9]]) as usize, 10),
+        2 | 3 if b.len() >= 12 => (
+            2,
+            u32::from_le_bytes([b[8], b[9], b[10], b[11]]) as usize,
+            12,
+        ),
+        v => return Err(format!("unsupported NPY version {v}")),
+    };
+    let _ = major;
+    let header = b
+        .get(start..start + hl)
+        .and_then(|h| std::str::from_utf8(h).ok())
+        .ok_or("malformed NPY header")?;
+    let descr = header
+        .split("'descr':")
+        .nth(1)
+        .and_then(|r| r.split('\'').nth(1))
+        .ok_or("NPY header without descr")?;
+    let width = match descr {
+        "<f8" => 8,
+        "<f4" => 4,
+        other => {
+            return Err(format!(
+                "unsupported NPY dtype `{other}` (use little-endian float64 or float32)"
+            ))
+        }
+    };
+    if header.contains("'fortran_order': True") {
+        return Err("Fortran-ordered NPY arrays are not supported (save with C order)".into());
+    }
+    let shape_txt = header
+        .split("'shape':")
+        .nth(1)
+        .and_then(|r| r.split('(').nth(1))
+        .and_then(|r| r.split(')').next())
+        .ok_or("NPY header without shape")?;
+    let shape: Vec<usize> = shape_txt
+        .split(',')
+        .map(|t| t.trim())
+        .filter(|t| !t.is_empty())
+        .map(|t| {
+            t.parse::<usize>()
+                .map_err(|_| format!("bad NPY shape `{shape_txt}`"))
+        })
+        .collect::<Result<_, _>>()?;
+    let data = &b[start + hl..];
+    let (rows, cols) = match shape.as_slice() {
+        [n] => (*n, 1),
+        [r, c] => (*r, *c),
+        _ => {
+            return Err(format!(
+                "NPY array of shape {shape:?}: only 1-D or 2-D arrays are supported"
+            ))
+        }
+    };
+    if data.len() < rows * cols * width {
+        return Err("NPY data shorter than its shape".into());
+    }
+    let col = match (column, cols) {
+        (None, 1) => 0,
+        (None, _) => {
+            return Err(format!(
+                "the NPY array has {cols} columns; choose one with --column (0…{})",
+                cols - 1
+            ))
+        }
+        (Some(c), _) => match c.parse::<usize>() {
+            Ok(i) if i < cols => i,
+            _ => {
+                return Err(format!(
+                    "--column `{c}`: a 2-D NPY column is an index 0…{}",
+                    cols - 1
+                ))
+            }
+        },
+    };
+    let read = |k: usize| -> f64 {
+        let o = k * width;
+        if width == 8 {
+            f64::from_le_bytes(data[o..o + 8].try_into().expect("8 bytes"))
+        } else {
+            f32::from_le_bytes(data[o..o + 4].try_into().expect("4 bytes")) as f64
+        }
+    };
+    Ok((0..rows).map(|r| read(r * cols + col)).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -187,6 +360,64 @@ mod tests {
             std::fs::read_to_string(&p).unwrap(),
             csv_string_flat(&["a", "b"], &flat)
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Series files: CSV by name and index, NPY 1-D and 2-D (written by our own writer), and
+    /// each error case names the problem.
+    #[test]
+    fn read_series_csv_npy_and_errors() {
+        let dir = std::env::temp_dir().join(format!("gearwhirl-io-read-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = dir.join("a.csv");
+        std::fs::write(&csv, "t,x\n0,1.5\n1,-2\n").unwrap();
+        assert_eq!(read_series(&csv, Some("x")).unwrap(), vec![1.5, -2.0]);
+        assert_eq!(read_series(&csv, Some("0")).unwrap(), vec![0.0, 1.0]);
+        let e = read_series(&csv, Some("y")).unwrap_err().to_string();
+        assert!(e.contains("no column `y`") && e.contains("t, x"), "{e}");
+        let e = read_series(&csv, None).unwrap_err().to_string();
+        assert!(e.contains("--column"), "{e}");
+        std::fs::write(&csv, "x\n1\nabc\n").unwrap();
+        assert!(read_series(&csv, None)
+            .unwrap_err()
+            .to_string()
+            .contains("not a number"));
+        std::fs::write(&csv, "x\n1\nnan\n").unwrap();
+        assert!(read_series(&csv, None)
+            .unwrap_err()
+            .to_string()
+            .contains("not finite"));
+        std::fs::write(&csv, "x\n").unwrap();
+        assert!(read_series(&csv, None)
+            .unwrap_err()
+            .to_string()
+            .contains("empty"));
+        let npy = dir.join("b.npy");
+        std::fs::write(&npy, npy_bytes(3, 2, &[1.0, 10.0, 2.0, 20.0, 3.0, 30.0])).unwrap();
+        assert_eq!(
+            read_series(&npy, Some("1")).unwrap(),
+            vec![10.0, 20.0, 30.0]
+        );
+        assert!(read_series(&npy, Some("2")).is_err());
+        assert!(read_series(&npy, None).is_err());
+        let one = dir.join("c.npy");
+        let mut b = npy_bytes(3, 1, &[4.0, 5.0, 6.0]);
+        // Make it 1-D: shape (3,) — rewrite the header text in place, keeping its length.
+        let h = String::from_utf8(b[10..74].to_vec())
+            .unwrap()
+            .replace("(3, 1)", "(3,)  ");
+        b[10..74].copy_from_slice(h.as_bytes());
+        std::fs::write(&one, b).unwrap();
+        assert_eq!(read_series(&one, None).unwrap(), vec![4.0, 5.0, 6.0]);
+        std::fs::write(&one, b"\x93NUMPY\x01").unwrap();
+        assert!(read_series(&one, None)
+            .unwrap_err()
+            .to_string()
+            .contains("truncated"));
+        assert!(read_series(&dir.join("missing.csv"), None)
+            .unwrap_err()
+            .to_string()
+            .contains("cannot read"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
