@@ -3,3 +3,4 @@ pub mod bifurcation;
 pub mod equilibrium;
 pub mod response;
 pub mod spectrum;
+pub mod timeseries;

@@ -1,0 +1,947 @@
+//! The Grassberger–Procaccia correlation sum with a Theiler window.
+//!
+//! ```text
+//! C(r) = #{(i, j) : i < j, j − i > w, ‖X_i − X_j‖ ≤ r} / P,    P = (n − w − 1)(n − w)/2
+//! ```
+//!
+//! over the `n = N − (m−1)τ` delay vectors `X_i` (seed 000 §7.5; Grassberger & Procaccia,
+//! *Physica D* 9 (1983) 189). This is exactly the pair set, distance and normalisation of
+//! the C yardstick `bench/gp_c/gp.c`: squared Euclidean distances are summed in coordinate
+//! order `((d₀² + d₁²) + d₂²) + …` and compared with `r_k·r_k`, so the counts agree with the
+//! C program's exactly on the same data (see the `w7_counts_equal_the_c_program` test).
+//!
+//! **Radii** ([`Radii`]): log-spaced `r_k = 10^(log₁₀ lo + k·(log₁₀ hi − log₁₀ lo)/(K−1))`
+//! with `r_0 = lo` and `r_{K−1} = hi` set exactly (`np.geomspace`, the formula of `gp.c`),
+//! given absolutely or as multiples of the sample standard deviation of the series, or an
+//! explicit increasing list.
+//!
+//! **Method.** Only pairs closer than `r_max` contribute, so the delay vectors are sorted
+//! into a grid on their first `g = min(m, 4)` coordinates with cells of side `h ≥ r_max`
+//! (enlarged when needed so the grid has at most [`MAX_CELLS_PER_VECTOR`]·n cells: memory
+//! stays linear in `n`). Any pair within `r_max` lies in the same or in adjacent cells.
+//! Each vector is paired with the later vectors of its own cell and with the "forward" half
+//! of the `3^g − 1` adjacent cells, so every unordered pair is seen exactly once; in the
+//! row-major cell order these are `1 + (3^{g−1} − 1)/2` contiguous runs of memory (5 for
+//! `g = 3`, 14 for `g = 4`). The vectors are stored column-wise in cell order, and squared
+//! distances are computed 16 at a time in a loop the compiler vectorises (monomorphised for
+//! m ≤ 6). The pairs within `r_max` are queued without a branch (every candidate is
+//! written, only those within `r_max` advance the queue), and the queue is binned in a
+//! branch-free loop: the Theiler test `|i − j| > w` on the original indices, then the bin
+//! from a table indexed by the leading bits of the squared distance plus one comparison.
+//! On the W7 workload (Lorenz x, m = 4) 9 % of the pairs are examined.
+//!
+//! **Parallel and deterministic.** The vectors (in cell order) are split into fixed blocks
+//! of [`BLOCK`] vectors; rayon processes the blocks, each returns an integer histogram, and
+//! the histograms are summed in block order. Integer counts make the result identical bit
+//! for bit with any number of threads (tested with 1 and 2).
+
+use super::{
+    check_embedding, delay_vector_count, validate_series, Metric, TheilerWindow, TimeSeriesError,
+};
+use rayon::prelude::*;
+
+/// Vectors per parallel work unit (fixed, so the decomposition never depends on the thread
+/// count).
+const BLOCK: usize = 512;
+
+/// The grid has at most this many cells per delay vector (plus a small constant): with a
+/// tiny `r_max` the cell side is enlarged rather than the grid grown beyond linear memory.
+pub const MAX_CELLS_PER_VECTOR: usize = 4;
+
+/// The grid is built on the first `min(m, GRID_AXES)` coordinates. On the W7 workload the
+/// fraction of pairs examined falls from 19.5 % (2 axes) to 12.7 % (3) and 9.1 % (4); more
+/// axes multiply the strips per vector (1 + (3^{g−1} − 1)/2) faster than they prune.
+const GRID_AXES: usize = 4;
+
+/// Distances computed per vectorised block.
+const LANES: usize = 16;
+
+/// Safety factor on the grid cell side over `r_max`: the cell index `⌊(x − min)/h⌋` is
+/// computed in floating point, and a side a few ulps above `r_max` guarantees that two
+/// coordinates within `r_max` never land two cells apart.
+const CELL_SAFETY: f64 = 1.0 + 1e-9;
+
+/// The radii at which the correlation sum is evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Radii {
+    /// `count` log-spaced radii from `lo` to `hi` (absolute, in the units of the series).
+    LogSpaced {
+        /// Smallest radius (> 0).
+        lo: f64,
+        /// Largest radius (> `lo`).
+        hi: f64,
+        /// Number of radii (≥ 2).
+        count: usize,
+    },
+    /// `count` log-spaced radii from `lo·sd` to `hi·sd`, with `sd` the sample standard
+    /// deviation (divisor `N − 1`) of the series: the W7 rule is `lo = 0.1, hi = 0.5,
+    /// count = 32`.
+    RelativeToSd {
+        /// Smallest radius in standard deviations (> 0).
+        lo: f64,
+        /// Largest radius in standard deviations (> `lo`).
+        hi: f64,
+        /// Number of radii (≥ 2).
+        count: usize,
+    },
+    /// Explicit radii, strictly increasing and positive.
+    Explicit(Vec<f64>),
+}
+
+impl Default for Radii {
+    /// 32 radii from 0.01 to 1 standard deviation (two decades).
+    fn default() -> Self {
+        Radii::RelativeToSd {
+            lo: 0.01,
+            hi: 1.0,
+            count: 32,
+        }
+    }
+}
+
+impl Radii {
+    /// The radii for a series of sample standard deviation `sd`.
+    pub fn resolve(&self, sd: f64) -> Result<Vec<f64>, TimeSeriesError> {
+        match self {
+            Radii::LogSpaced { lo, hi, count } => log_spaced_radii(*lo, *hi, *count),
+            Radii::RelativeToSd { lo, hi, count } => {
+                if !(lo.is_finite() && *lo > 0.0) {
+                    return Err(TimeSeriesError::invalid("radii.lo", lo, "finite and > 0"));
+                }
+                log_spaced_radii(lo * sd, hi * sd, *count)
+            }
+            Radii::Explicit(r) => {
+                if r.is_empty() {
+                    return Err(TimeSeriesError::invalid(
+                        "radii",
+                        "[]",
+                        "at least one radius",
+                    ));
+                }
+                let ok = r.iter().all(|v| v.is_finite() && *v > 0.0)
+                    && r.windows(2).all(|w| w[0] < w[1]);
+                if !ok {
+                    return Err(TimeSeriesError::invalid(
+                        "radii",
+                        format!("{r:?}"),
+                        "finite, positive and strictly increasing",
+                    ));
+                }
+                Ok(r.clone())
+            }
+        }
+    }
+}
+
+/// `count` log-spaced radii from `lo` to `hi`, by the formula of `gp.c`
+/// (`r_k = 10^(log₁₀ lo + k·step)`, `r_0 = lo`, `r_{count−1} = hi`).
+pub fn log_spaced_radii(lo: f64, hi: f64, count: usize) -> Result<Vec<f64>, TimeSeriesError> {
+    if !(lo.is_finite() && lo > 0.0) {
+        return Err(TimeSeriesError::invalid("radii.lo", lo, "finite and > 0"));
+    }
+    if !(hi.is_finite() && hi > lo) {
+        return Err(TimeSeriesError::invalid("radii.hi", hi, "finite and > lo"));
+    }
+    if count < 2 {
+        return Err(TimeSeriesError::invalid("radii.count", count, ">= 2"));
+    }
+    let (llo, lhi) = (lo.log10(), hi.log10());
+    let step = (lhi - llo) / (count - 1) as f64;
+    let mut r: Vec<f64> = (0..count)
+        .map(|k| 10f64.powf(llo + k as f64 * step))
+        .collect();
+    r[0] = lo;
+    r[count - 1] = hi;
+    if r.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(TimeSeriesError::invalid(
+            "radii.count",
+            count,
+            "few enough that the log-spaced radii are distinct",
+        ));
+    }
+    Ok(r)
+}
+
+/// Settings of a correlation sum.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrelationSumConfig {
+    /// Embedding dimension m (≥ 1).
+    pub dimension: usize,
+    /// Delay τ in samples (≥ 1).
+    pub delay: usize,
+    /// Theiler window: pairs with `|i − j| ≤ w` are excluded.
+    pub theiler: TheilerWindow,
+    /// The radii.
+    pub radii: Radii,
+    /// The distance between delay vectors.
+    pub metric: Metric,
+}
+
+impl CorrelationSumConfig {
+    /// Dimension `dimension` and delay `delay`, with the data-driven Theiler window (one
+    /// mean period), the default radii (32 from 0.01 to 1 sd) and the Euclidean distance.
+    pub fn new(dimension: usize, delay: usize) -> Self {
+        CorrelationSumConfig {
+            dimension,
+            delay,
+            theiler: TheilerWindow::default(),
+            radii: Radii::default(),
+            metric: Metric::Euclidean,
+        }
+    }
+}
+
+/// A correlation sum and the settings that produced it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrelationSum {
+    /// The radii `r_k`, increasing.
+    pub radii: Vec<f64>,
+    /// `C(r_k) = counts[k] / pairs`.
+    pub c: Vec<f64>,
+    /// Number of admissible pairs with distance `≤ r_k`.
+    pub counts: Vec<u64>,
+    /// Number of admissible pairs `P = (n − w − 1)(n − w)/2`.
+    pub pairs: u64,
+    /// Theiler window `w` used (samples).
+    pub theiler: usize,
+    /// Embedding dimension m.
+    pub embedding: usize,
+    /// Delay τ (samples).
+    pub delay: usize,
+    /// Number of delay vectors `n`.
+    pub vectors: usize,
+    /// Number of samples `N` of the series.
+    pub samples: usize,
+    /// The distance used.
+    pub metric: Metric,
+}
+
+/// The correlation sum of `series` (see the module documentation).
+///
+/// ```
+/// use gearwhirl::analysis::timeseries::{correlation_sum, CorrelationSumConfig, Radii, TheilerWindow};
+/// // Two one-dimensional points 0.707 apart.
+/// let cfg = CorrelationSumConfig {
+///     theiler: TheilerWindow::Fixed(0),
+///     radii: Radii::Explicit(vec![0.1, 1.0]),
+///     ..CorrelationSumConfig::new(1, 1)
+/// };
+/// let s = correlation_sum(&[0.0, 0.707], &cfg).unwrap();
+/// assert_eq!(s.c, vec![0.0, 1.0]);
+/// ```
+///
+/// Errors: the series checks, invalid radii or embedding, and
+/// [`TimeSeriesError::TooShort`] when there is no admissible pair
+/// (`N < (m−1)τ + w + 2`).
+pub fn correlation_sum(
+    series: &[f64],
+    config: &CorrelationSumConfig,
+) -> Result<CorrelationSum, TimeSeriesError> {
+    let stats = validate_series(series)?;
+    check_embedding(config.dimension, config.delay)?;
+    let (m, tau) = (config.dimension, config.delay);
+    let radii = config.radii.resolve(stats.sd)?;
+    let w = config.theiler.resolve(series)?;
+    let n = delay_vector_count(series.len(), m, tau);
+    let required = (m - 1)
+        .saturating_mul(tau)
+        .saturating_add(w)
+        .saturating_add(2);
+    if n < w.saturating_add(2) {
+        return Err(TimeSeriesError::too_short(
+            format!("a correlation sum with m = {m}, τ = {tau} and Theiler window {w}"),
+            series.len(),
+            required,
+        ));
+    }
+    if n > u32::MAX as usize {
+        return Err(TimeSeriesError::invalid(
+            "series length",
+            series.len(),
+            "at most 2^32 − 1 delay vectors",
+        ));
+    }
+    let hist = match config.metric {
+        Metric::Euclidean => pair_histogram::<false>(series, m, tau, n, w, &radii),
+        Metric::Maximum => pair_histogram::<true>(series, m, tau, n, w, &radii),
+    };
+    let pairs = ((n - w - 1) as u64) * ((n - w) as u64) / 2;
+    let mut counts = Vec::with_capacity(radii.len());
+    let mut cum = 0u64;
+    for h in hist {
+        cum += h;
+        counts.push(cum);
+    }
+    let c = counts.iter().map(|&k| k as f64 / pairs as f64).collect();
+    Ok(CorrelationSum {
+        radii,
+        c,
+        counts,
+        pairs,
+        theiler: w,
+        embedding: m,
+        delay: tau,
+        vectors: n,
+        samples: series.len(),
+        metric: config.metric,
+    })
+}
+
+/// The delay vectors sorted into a grid of cells on their first `g` coordinates.
+struct Grid {
+    /// Coordinates in cell order, one column per embedding coordinate.
+    cols: Vec<Vec<f64>>,
+    /// Original index of each cell-ordered vector.
+    ids: Vec<u64>,
+    /// Cell of each cell-ordered vector.
+    cell: Vec<usize>,
+    /// `start[c] .. start[c + 1]` is the range of cell `c`.
+    start: Vec<usize>,
+    /// Offsets (in cell ids) of the first cell of each forward strip of three cells along
+    /// axis 0, relative to the query's cell minus one along axis 0.
+    strips: Vec<usize>,
+}
+
+impl Grid {
+    /// Grid on the first `g` coordinates with cells of side `≥ r_max`.
+    fn new(series: &[f64], m: usize, tau: usize, n: usize, r_max: f64, g: usize) -> Grid {
+        let coord = |i: usize, a: usize| series[i + a * tau];
+        let mut lo = vec![f64::INFINITY; g];
+        let mut hi = vec![f64::NEG_INFINITY; g];
+        for a in 0..g {
+            for i in 0..n {
+                lo[a] = lo[a].min(coord(i, a));
+                hi[a] = hi[a].max(coord(i, a));
+            }
+        }
+        // Cell side ≥ r_max; enlarged until the padded grid is at most linear in n.
+        let cap = MAX_CELLS_PER_VECTOR * n + 64;
+        let mut h = r_max * CELL_SAFETY;
+        let dims = loop {
+            let dims: Vec<usize> = (0..g)
+                .map(|a| {
+                    let cells = ((hi[a] - lo[a]) / h).floor();
+                    // Cap before converting so a huge ratio cannot overflow.
+                    cells.min(cap as f64) as usize + 3
+                })
+                .collect();
+            let total = dims.iter().try_fold(1usize, |acc, &d| acc.checked_mul(d));
+            match total {
+                Some(t) if t <= cap => break dims,
+                _ => h *= 1.5,
+            }
+        };
+        let mut stride = vec![1usize; g];
+        for a in 1..g {
+            stride[a] = stride[a - 1] * dims[a - 1];
+        }
+        let total: usize = dims.iter().product();
+        // Cell of each vector (axis 0 fastest), with an empty cell of padding on each side.
+        let cell_of = |i: usize| -> usize {
+            (0..g)
+                .map(|a| {
+                    let k = ((coord(i, a) - lo[a]) / h).floor() as usize + 1;
+                    k.min(dims[a] - 2) * stride[a]
+                })
+                .sum()
+        };
+        let cells: Vec<usize> = (0..n).map(cell_of).collect();
+        // Counting sort by cell (stable: original order within a cell).
+        let mut start = vec![0usize; total + 1];
+        for &c in &cells {
+            start[c + 1] += 1;
+        }
+        for c in 0..total {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut order = vec![0usize; n];
+        for (i, &c) in cells.iter().enumerate() {
+            order[fill[c]] = i;
+            fill[c] += 1;
+        }
+        let cols = (0..m)
+            .map(|a| order.iter().map(|&i| coord(i, a)).collect())
+            .collect();
+        let ids = order.iter().map(|&i| i as u64).collect();
+        let cell = order.iter().map(|&i| cells[i]).collect();
+        // Forward strips: offsets (o_1 … o_{g−1}) ∈ {−1, 0, 1}^{g−1} whose most significant
+        // non-zero component is positive; each strip covers o_0 = −1 … 1. The offset
+        // relative to (query cell − 1) is positive, because the most significant offset
+        // outweighs the lower ones, and stays inside the padded grid.
+        let mut strips = Vec::new();
+        let higher = g - 1;
+        for code in 0..3usize.pow(higher as u32) {
+            let mut offs = vec![0i64; higher];
+            let mut c = code;
+            for o in offs.iter_mut() {
+                *o = (c % 3) as i64 - 1;
+                c /= 3;
+            }
+            let positive = offs.iter().rev().find(|&&o| o != 0).is_some_and(|&o| o > 0);
+            if positive {
+                let off: i64 = offs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &o)| o * stride[k + 1] as i64)
+                    .sum();
+                strips.push(off as usize);
+            }
+        }
+        Grid {
+            cols,
+            ids,
+            cell,
+            start,
+            strips,
+        }
+    }
+}
+
+/// Finds the bin of a squared distance `d ≤ r_max²`: the smallest `k` with `d ≤ r_k²`,
+/// branch-free. A table indexed by the top bits of `d`'s IEEE representation (exponent
+/// and the leading mantissa bits: a bucket of relative width ≤ 2^−b) gives the number of
+/// squared radii below the bucket; `corrections` comparisons with the radii inside the
+/// bucket finish the job. The bit count b is raised (up to a table of
+/// [`MAX_BIN_TABLE`] entries) until each bucket holds at most one radius.
+struct Binner {
+    /// Squared radii, padded with +∞.
+    r2: Vec<f64>,
+    /// Bucket key of the smallest squared radius.
+    key_min: u64,
+    /// Largest bucket index.
+    last: usize,
+    shift: u32,
+    /// Radii below each bucket.
+    table: Vec<u16>,
+    corrections: usize,
+}
+
+/// Largest bucket table of [`Binner`].
+const MAX_BIN_TABLE: usize = 1 << 20;
+
+impl Binner {
+    fn new(radii: &[f64]) -> Binner {
+        let r2: Vec<f64> = radii.iter().map(|r| r * r).collect();
+        let (first, last) = (r2[0], r2[r2.len() - 1]);
+        let mut shift = 52 - 8;
+        loop {
+            let key = |v: f64| v.to_bits() >> shift;
+            let (kmin, kmax) = (key(first), key(last));
+            let size = (kmax - kmin + 1) as usize;
+            // Radii per bucket.
+            let mut most = 0usize;
+            let mut run = 0usize;
+            for k in 0..r2.len() {
+                run = if k > 0 && key(r2[k]) == key(r2[k - 1]) {
+                    run + 1
+                } else {
+                    1
+                };
+                most = most.max(run);
+            }
+            let grow = most > 1 && shift > 20 && 2 * size <= MAX_BIN_TABLE;
+            if !grow {
+                let table = (0..size as u64)
+                    .map(|b| {
+                        let low = f64::from_bits((kmin + b) << shift);
+                        r2.iter().filter(|&&v| v < low).count() as u16
+                    })
+                    .collect();
+                let mut padded = r2.clone();
+                padded.resize(r2.len() + most + 1, f64::INFINITY);
+                return Binner {
+                    r2: padded,
+                    key_min: kmin,
+                    last: size - 1,
+                    shift,
+                    table,
+                    corrections: most,
+                };
+            }
+            shift -= 1;
+        }
+    }
+
+    /// Number of radii.
+    fn bins(&self) -> usize {
+        self.r2.len() - self.corrections - 1
+    }
+
+    #[inline(always)]
+    fn bin(&self, d: f64) -> usize {
+        let key = (d.to_bits() >> self.shift).saturating_sub(self.key_min) as usize;
+        let mut k = self.table[key.min(self.last)] as usize;
+        if self.corrections == 1 {
+            k += (d > self.r2[k]) as usize;
+        } else {
+            for _ in 0..self.corrections {
+                k += (d > self.r2[k]) as usize;
+            }
+        }
+        k
+    }
+}
+
+/// Per-radius histogram of the admissible pairs: `h[k]` = pairs with
+/// `r_{k−1}² < d² ≤ r_k²`.
+fn pair_histogram<const MAX: bool>(
+    series: &[f64],
+    m: usize,
+    tau: usize,
+    n: usize,
+    w: usize,
+    radii: &[f64],
+) -> Vec<u64> {
+    let nr = radii.len();
+    let r_max = radii[nr - 1];
+    let binner = Binner::new(radii);
+    let rmax2 = r_max * r_max;
+    let grid = Grid::new(series, m, tau, n, r_max, m.min(GRID_AXES));
+    let blocks = n.div_ceil(BLOCK);
+    let w = w as u64;
+    let partial: Vec<Vec<u64>> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+            // Monomorphised for the common dimensions, so the loop over the coordinates is
+            // unrolled; M = 0 is the general case.
+            match m {
+                1 => block::<MAX, 1>(&grid, range, rmax2, &binner, w),
+                2 => block::<MAX, 2>(&grid, range, rmax2, &binner, w),
+                3 => block::<MAX, 3>(&grid, range, rmax2, &binner, w),
+                4 => block::<MAX, 4>(&grid, range, rmax2, &binner, w),
+                5 => block::<MAX, 5>(&grid, range, rmax2, &binner, w),
+                6 => block::<MAX, 6>(&grid, range, rmax2, &binner, w),
+                _ => block::<MAX, 0>(&grid, range, rmax2, &binner, w),
+            }
+        })
+        .collect();
+    let mut hist = vec![0u64; nr];
+    for h in &partial {
+        for k in 0..nr {
+            hist[k] += h[k];
+        }
+    }
+    hist
+}
+
+/// The histogram of the pairs whose first vector (in cell order) is in `range`.
+fn block<const MAX: bool, const M: usize>(
+    grid: &Grid,
+    range: std::ops::Range<usize>,
+    rmax2: f64,
+    binner: &Binner,
+    w: u64,
+) -> Vec<u64> {
+    let m = grid.cols.len();
+    let mut acc = Accumulator::new(binner.bins());
+    let mut q = vec![0.0; m];
+    for s in range {
+        for (a, col) in grid.cols.iter().enumerate() {
+            q[a] = col[s];
+        }
+        let c = grid.cell[s];
+        acc.id = grid.ids[s];
+        // Own cell after s, then the next cell along axis 0.
+        let end = grid.start[c + 2];
+        scan::<MAX, M>(grid, &q, s + 1, end, rmax2, binner, w, &mut acc);
+        for &off in &grid.strips {
+            let first = c - 1 + off;
+            let (a, z) = (grid.start[first], grid.start[first + 3]);
+            scan::<MAX, M>(grid, &q, a, z, rmax2, binner, w, &mut acc);
+        }
+        acc.flush(grid, binner, w);
+    }
+    acc.histogram()
+}
+
+/// Capacity of the buffer of candidate pairs within `r_max`.
+const PENDING: usize = 1024;
+
+/// Histogram copies: consecutive pairs go to different copies, so increments of the same
+/// bin do not wait on each other.
+const COPIES: usize = 4;
+
+/// The pairs of one query within `r_max`, waiting to be binned, and the histograms.
+struct Accumulator {
+    /// Original index of the query.
+    id: u64,
+    /// Squared distances and cell-order positions of the pending pairs (written for every
+    /// candidate, advanced only for those within `r_max`: no branch per candidate).
+    dist: Vec<f64>,
+    pos: Vec<u32>,
+    len: usize,
+    /// `COPIES` histograms of `nr + 1` bins; the last bin of each collects the pairs
+    /// inside the Theiler window.
+    hist: Vec<u64>,
+    bins: usize,
+}
+
+impl Accumulator {
+    fn new(nr: usize) -> Self {
+        Accumulator {
+            id: 0,
+            dist: vec![0.0; PENDING + LANES],
+            pos: vec![0; PENDING + LANES],
+            len: 0,
+            hist: vec![0; COPIES * (nr + 1)],
+            bins: nr + 1,
+        }
+    }
+
+    /// Bins the pending pairs (branch-free).
+    fn flush(&mut self, grid: &Grid, binner: &Binner, w: u64) {
+        let spare = self.bins - 1;
+        for e in 0..self.len {
+            let d = self.dist[e];
+            let keep = grid.ids[self.pos[e] as usize].abs_diff(self.id) > w;
+            let k = binner.bin(d);
+            let k = if keep { k } else { spare };
+            self.hist[(e % COPIES) * self.bins + k] += 1;
+        }
+        self.len = 0;
+    }
+
+    /// The summed histogram (without the spare bins).
+    fn histogram(&self) -> Vec<u64> {
+        (0..self.bins - 1)
+            .map(|k| (0..COPIES).map(|c| self.hist[c * self.bins + k]).sum())
+            .collect()
+    }
+}
+
+/// Queues the pairs of the query `q` with the cell-ordered vectors `lo..hi` that are
+/// within `r_max`, binning them whenever the queue fills.
+#[inline]
+fn scan<const MAX: bool, const M: usize>(
+    grid: &Grid,
+    q: &[f64],
+    lo: usize,
+    hi: usize,
+    rmax2: f64,
+    binner: &Binner,
+    w: u64,
+    acc: &mut Accumulator,
+) {
+    let m = if M > 0 { M } else { grid.cols.len() };
+    let (cols, q) = (&grid.cols[..m], &q[..m]);
+    let mut j = lo;
+    while j + LANES <= hi {
+        let mut d = [0.0f64; LANES];
+        for a in 0..m {
+            let x: &[f64; LANES] = cols[a][j..j + LANES].try_into().expect("block of LANES");
+            let qa = q[a];
+            for t in 0..LANES {
+                let e = x[t] - qa;
+                if MAX {
+                    d[t] = d[t].max(e * e);
+                } else {
+                    d[t] += e * e;
+                }
+            }
+        }
+        // Branch-free compaction: every candidate is written, only those within r_max
+        // advance the queue (at step t at most t entries were kept, so n ≤ t < LANES).
+        let base = acc.len;
+        let dist: &mut [f64; LANES] = (&mut acc.dist[base..base + LANES])
+            .try_into()
+            .expect("room for LANES");
+        let pos: &mut [u32; LANES] = (&mut acc.pos[base..base + LANES])
+            .try_into()
+            .expect("room for LANES");
+        let mut n = 0;
+        for t in 0..LANES {
+            dist[n.min(LANES - 1)] = d[t];
+            pos[n.min(LANES - 1)] = (j + t) as u32;
+            n += (d[t] <= rmax2) as usize;
+        }
+        acc.len += n;
+        if acc.len > PENDING {
+            acc.flush(grid, binner, w);
+        }
+        j += LANES;
+    }
+    for j in j..hi {
+        let mut d = 0.0f64;
+        for (col, &a) in grid.cols.iter().zip(q) {
+            let e = col[j] - a;
+            if MAX {
+                d = d.max(e * e);
+            } else {
+                d += e * e;
+            }
+        }
+        acc.dist[acc.len] = d;
+        acc.pos[acc.len] = j as u32;
+        acc.len += (d <= rmax2) as usize;
+        if acc.len > PENDING {
+            acc.flush(grid, binner, w);
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::super::testdata::{lorenz_x, white_noise};
+    use super::*;
+
+    /// Brute-force reference: every pair `i < j` with `j − i > w`, the same distance.
+    pub(crate) fn brute_force_counts(
+        series: &[f64],
+        m: usize,
+        tau: usize,
+        w: usize,
+        radii: &[f64],
+        metric: Metric,
+    ) -> Vec<u64> {
+        let n = delay_vector_count(series.len(), m, tau);
+        let mut counts = vec![0u64; radii.len()];
+        for i in 0..n {
+            for j in i + w + 1..n {
+                let mut d = 0.0f64;
+                for a in 0..m {
+                    let e = series[j + a * tau] - series[i + a * tau];
+                    match metric {
+                        Metric::Euclidean => d += e * e,
+                        Metric::Maximum => d = d.max(e * e),
+                    }
+                }
+                for (k, r) in radii.iter().enumerate() {
+                    if d <= r * r {
+                        counts[k] += 1;
+                    }
+                }
+            }
+        }
+        counts
+    }
+
+    /// Oracle: FractalDimensions.jl's analytic case (reference-values §5): two points at
+    /// distance 0.707 give C(0.1) = 0 and C(1) = 1 exactly (one pair).
+    #[test]
+    fn two_points() {
+        for metric in [Metric::Euclidean, Metric::Maximum] {
+            let cfg = CorrelationSumConfig {
+                theiler: TheilerWindow::Fixed(0),
+                radii: Radii::Explicit(vec![0.1, 1.0]),
+                metric,
+                ..CorrelationSumConfig::new(2, 1)
+            };
+            // Two samples in m = 1, and three samples whose two delay vectors (m = 2, τ = 1)
+            // are 0.707 apart.
+            let s1 = correlation_sum(
+                &[0.0, 0.707],
+                &CorrelationSumConfig {
+                    dimension: 1,
+                    ..cfg.clone()
+                },
+            )
+            .unwrap();
+            assert_eq!((s1.c.clone(), s1.pairs), (vec![0.0, 1.0], 1));
+            let h = 0.707 / std::f64::consts::SQRT_2;
+            let s2 = correlation_sum(&[0.0, h, 2.0 * h], &cfg).unwrap();
+            assert_eq!((s2.c.clone(), s2.pairs), (vec![0.0, 1.0], 1));
+        }
+    }
+
+    /// Oracle: reference-values §5. N = 100 equally spaced points on a unit circle: the delay
+    /// vectors (m = 2, τ = 25) of u_i = cos(2πi/100), i < 125, are
+    /// (cos θ_i, cos(θ_i + π/2)) = (cos θ_i, −sin θ_i). Neighbour spacing 2 sin(π/100) =
+    /// 0.0628, second neighbour 0.1256: C(0.07) = 2N/(N(N−1)) and C(0.13) = 4N/(N(N−1)),
+    /// exactly.
+    #[test]
+    fn points_on_a_circle() {
+        let n = 100;
+        let series: Vec<f64> = (0..n + 25)
+            .map(|i| (std::f64::consts::TAU * i as f64 / n as f64).cos())
+            .collect();
+        let cfg = CorrelationSumConfig {
+            theiler: TheilerWindow::Fixed(0),
+            radii: Radii::Explicit(vec![0.07, 0.13]),
+            ..CorrelationSumConfig::new(2, 25)
+        };
+        let s = correlation_sum(&series, &cfg).unwrap();
+        assert_eq!(s.vectors, n);
+        let nf = n as f64;
+        assert_eq!(s.pairs, (n * (n - 1) / 2) as u64);
+        assert_eq!(s.c[0], 2.0 * nf / (nf * (nf - 1.0)));
+        assert_eq!(s.c[1], 4.0 * nf / (nf * (nf - 1.0)));
+    }
+
+    /// Oracle: brute force over all pairs (exact integer agreement), for several
+    /// dimensions (grid of 1, 2 and 3 axes), both metrics, Theiler windows and radii that
+    /// make the grid both fine and coarse.
+    #[test]
+    fn grid_counts_equal_brute_force() {
+        let lorenz = lorenz_x(3000);
+        let noise = white_noise(1500, 3);
+        for (series, m, tau, w, lo, hi) in [
+            (&lorenz, 1, 1, 0, 0.001, 0.5),
+            (&lorenz, 2, 10, 30, 0.01, 0.3),
+            (&lorenz, 4, 19, 100, 0.1, 0.5),
+            (&lorenz, 5, 7, 3, 0.05, 2.0),
+            (&noise, 3, 1, 0, 1e-4, 1e-2),
+            (&noise, 6, 2, 5, 0.1, 3.0),
+        ] {
+            for metric in [Metric::Euclidean, Metric::Maximum] {
+                let cfg = CorrelationSumConfig {
+                    dimension: m,
+                    delay: tau,
+                    theiler: TheilerWindow::Fixed(w),
+                    radii: Radii::RelativeToSd { lo, hi, count: 9 },
+                    metric,
+                };
+                let s = correlation_sum(series, &cfg).unwrap();
+                let want = brute_force_counts(series, m, tau, w, &s.radii, metric);
+                assert_eq!(s.counts, want, "m = {m}, tau = {tau}, w = {w}, {metric:?}");
+            }
+        }
+    }
+
+    /// Oracle: the C yardstick. `gcc -O3 -march=native -o /tmp/gp bench/gp_c/gp.c -lm;
+    /// python3 bench/lorenz_data.py /tmp/lorenz_x.txt; /tmp/gp /tmp/lorenz_x.txt 60000 100 19`
+    /// printed these cumulative counts (pairs = 1790562403, sd = 7.9221033419326954,
+    /// D2 = 2.008911). Exact equality: same series bit for bit, same radii formula, same
+    /// pair set and the same summation order of the squared distance.
+    #[test]
+    fn w7_counts_equal_the_c_program() {
+        const C_COUNTS: [u64; 32] = [
+            1993174, 2217108, 2466628, 2744803, 3055032, 3399926, 3783821, 4210766, 4684617,
+            5211243, 5794591, 6442371, 7162732, 7964859, 8851439, 9833539, 10921320, 12124436,
+            13459965, 14935903, 16567018, 18364240, 20351860, 22542184, 24955441, 27609282,
+            30527539, 33725060, 37234775, 41078684, 45280957, 49874387,
+        ];
+        let x = lorenz_x(60_000);
+        let s = correlation_sum(&x, &w7_config()).unwrap();
+        assert_eq!(s.pairs, 1_790_562_403);
+        assert_eq!(validate_series(&x).unwrap().sd, 7.9221033419326954);
+        assert_eq!(s.radii[0], 7.92210334193269583e-01);
+        assert_eq!(s.radii[31], 3.96105167096634769e+00);
+        assert_eq!(s.counts, C_COUNTS.to_vec());
+    }
+
+    /// Timing of the W7 correlation sum (manual: `RAYON_NUM_THREADS=1 cargo test --release
+    /// -p gearwhirl --lib w7_timing -- --ignored --nocapture`).
+    #[test]
+    #[ignore = "timing, not a check"]
+    fn w7_timing() {
+        let x = lorenz_x(60_000);
+        let cfg = w7_config();
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            let s = correlation_sum(&x, &cfg).unwrap();
+            eprintln!(
+                "W7 correlation sum: {:.3} s ({})",
+                t.elapsed().as_secs_f64(),
+                s.counts[31]
+            );
+        }
+    }
+
+    /// The W7 settings: m = 4, τ = 19, w = 100, 32 radii from 0.1 to 0.5 sd, Euclidean.
+    pub(crate) fn w7_config() -> CorrelationSumConfig {
+        CorrelationSumConfig {
+            dimension: 4,
+            delay: 19,
+            theiler: TheilerWindow::Fixed(100),
+            radii: Radii::RelativeToSd {
+                lo: 0.1,
+                hi: 0.5,
+                count: 32,
+            },
+            metric: Metric::Euclidean,
+        }
+    }
+
+    /// Oracle: integer histograms reduced in block order are independent of the thread
+    /// count: the counts with 1 and 2 rayon threads are identical (exact).
+    #[test]
+    fn identical_with_one_and_two_threads() {
+        let x = lorenz_x(20_000);
+        let cfg = w7_config();
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| correlation_sum(&x, &cfg).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one, two);
+        assert!(one.counts[31] > 0);
+    }
+
+    /// Oracle: the error rules of the module documentation.
+    #[test]
+    fn invalid_inputs_are_errors() {
+        let x = lorenz_x(500);
+        let cfg = CorrelationSumConfig {
+            theiler: TheilerWindow::Fixed(10),
+            ..CorrelationSumConfig::new(3, 5)
+        };
+        assert_eq!(correlation_sum(&[], &cfg), Err(TimeSeriesError::Empty));
+        assert!(matches!(
+            correlation_sum(&[1.0; 50], &cfg),
+            Err(TimeSeriesError::Constant { .. })
+        ));
+        // (m−1)τ + w + 2 = 10 + 10 + 2 = 22 samples needed.
+        match correlation_sum(&x[..21], &cfg) {
+            Err(TimeSeriesError::TooShort { required, len, .. }) => {
+                assert_eq!((required, len), (22, 21))
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(correlation_sum(&x[..22], &cfg).is_ok());
+        for bad in [
+            CorrelationSumConfig {
+                dimension: 0,
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                delay: 0,
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                radii: Radii::LogSpaced {
+                    lo: 0.0,
+                    hi: 1.0,
+                    count: 4,
+                },
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                radii: Radii::LogSpaced {
+                    lo: 1.0,
+                    hi: 0.5,
+                    count: 4,
+                },
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                radii: Radii::LogSpaced {
+                    lo: 0.1,
+                    hi: 1.0,
+                    count: 1,
+                },
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                radii: Radii::Explicit(vec![0.2, 0.1]),
+                ..cfg.clone()
+            },
+            CorrelationSumConfig {
+                radii: Radii::Explicit(vec![f64::NAN]),
+                ..cfg.clone()
+            },
+        ] {
+            assert!(
+                matches!(
+                    correlation_sum(&x, &bad),
+                    Err(TimeSeriesError::InvalidParameter { .. })
+                ),
+                "{bad:?}"
+            );
+        }
+    }
+}
