@@ -6,3 +6,4 @@ pub mod lyapunov;
 pub mod response;
 pub mod section;
 pub mod spectrum;
+pub mod timeseries;
