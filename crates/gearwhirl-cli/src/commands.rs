@@ -28,7 +28,7 @@ const POINCARE_SIGNALS: [(&str, usize); 6] = [
 ];
 
 /// Loads the study from a file or a preset and applies `--set`s.
-fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
+pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     let mut sets = Vec::new();
     for s in &args.sets {
         let Some((k, v)) = s.split_once('=') else {
@@ -925,6 +925,40 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Simulates the study's operating point and returns the recorded series of `names`
+/// (name, samples, sample interval in τ, unit).
+pub(crate) fn simulated_signals(
+    study: &Study,
+    names: &[&str],
+) -> Result<Vec<(String, Vec<f64>, f64, String)>, Failure> {
+    with_model!(study, simulated_signals_with(study, names))
+}
+
+fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
+    study: &Study,
+    names: &[&str],
+) -> Result<Vec<(String, Vec<f64>, f64, String)>, Failure> {
+    let model: M = study.build()?;
+    let mut settings = study.response;
+    settings.record_series = true;
+    eprintln!(
+        "simulating s = {} ({} + {} revolutions) for the series",
+        study.speed_ratio, settings.transient_revolutions, settings.recorded_revolutions
+    );
+    let r = run_response(&model, study.initial_state_of(&model)?, &settings);
+    if !r.report.status.is_ok() {
+        return Err(Failure::Compute(format!("simulation {}", r.report.status)));
+    }
+    let series = r.series.expect("recorded");
+    let dt = settings.step() * series.every as f64;
+    let owned: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+    Ok(indices::<M, N>(&owned)
+        .into_iter()
+        .zip(names)
+        .map(|(i, n)| (n.to_string(), series.column(i), dt, "unit τ".to_string()))
+        .collect())
 }
 
 /// `gearwhirl keys`: every study key with its default.

@@ -7,6 +7,7 @@ mod commands;
 mod figures;
 mod output;
 mod progress;
+mod series;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -40,6 +41,24 @@ pub struct StudyArgs {
     /// Worker threads for parallel work (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+}
+
+/// A measured series and its embedding.
+#[derive(Args, Debug, Clone)]
+pub struct DataOpts {
+    /// A series file: CSV with a header row, or NPY (1-D, or 2-D with --column as an index).
+    #[arg(long)]
+    pub data: Option<PathBuf>,
+    /// The column: a CSV header name (or index), or a 2-D NPY column index.
+    #[arg(long)]
+    pub column: Option<String>,
+    /// Embedding dimension m (default 4).
+    #[arg(long)]
+    pub embedding: Option<usize>,
+    /// Delay in samples (default: first minimum of the mutual information, else the first
+    /// zero of the autocorrelation, else its first 1/e crossing).
+    #[arg(long)]
+    pub delay: Option<usize>,
 }
 
 /// Continuation choices on the command line.
@@ -108,6 +127,33 @@ enum Command {
         /// Initial separation of the two Benettin trajectories (units of C).
         #[arg(long, default_value_t = 1e-8)]
         separation: f64,
+        #[command(flatten)]
+        data: DataOpts,
+        /// Sample interval of the --data series (exponent per unit time; default: per sample).
+        #[arg(long)]
+        sample_interval: Option<f64>,
+    },
+    /// Correlation dimension D₂ (Grassberger–Procaccia) of a series, or of x_b, x_g, x_r of
+    /// a simulated model.
+    Dimension {
+        #[command(flatten)]
+        study: StudyArgs,
+        #[command(flatten)]
+        data: DataOpts,
+        /// Theiler window in samples (default: one mean period of the series).
+        #[arg(long)]
+        theiler: Option<usize>,
+    },
+    /// Delay (autocorrelation, mutual information) and embedding dimension (false nearest
+    /// neighbours) suggestions for a series.
+    Embed {
+        #[command(flatten)]
+        study: StudyArgs,
+        #[command(flatten)]
+        data: DataOpts,
+        /// Largest embedding dimension tested.
+        #[arg(long, default_value_t = 10)]
+        max_dimension: usize,
     },
     /// List every study-file key with its default value.
     Keys,
@@ -147,7 +193,41 @@ fn main() -> ExitCode {
             study,
             spectrum,
             separation,
-        } => commands::lyapunov(&study, spectrum, separation),
+            data,
+            sample_interval,
+        } => {
+            let d = series::DataArgs {
+                data: data.data.as_ref(),
+                column: data.column.as_deref(),
+            };
+            if data.data.is_some() {
+                series::lyapunov_data(&study, &d, data.embedding, data.delay, sample_interval)
+            } else {
+                commands::lyapunov(&study, spectrum, separation)
+            }
+        }
+        Command::Dimension {
+            study,
+            data,
+            theiler,
+        } => {
+            let d = series::DataArgs {
+                data: data.data.as_ref(),
+                column: data.column.as_deref(),
+            };
+            series::dimension(&study, &d, data.embedding, data.delay, theiler)
+        }
+        Command::Embed {
+            study,
+            data,
+            max_dimension,
+        } => {
+            let d = series::DataArgs {
+                data: data.data.as_ref(),
+                column: data.column.as_deref(),
+            };
+            series::embed(&study, &d, max_dimension, data.delay)
+        }
         Command::Keys => commands::keys(),
     };
     match result {

@@ -383,3 +383,109 @@ fn lyapunov_json_on_the_model() {
     let o = run(&["lyapunov", "--separation", "-1"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Writes the Hénon x series (a = 1.4, b = 0.3, 1 000 transient iterations dropped) as CSV.
+fn henon_csv(path: &Path, n: usize) {
+    let (mut x, mut y) = (0.1f64, 0.1f64);
+    let mut s = String::from("t,x\n");
+    for k in 0..n + 1000 {
+        let xn = 1.0 - 1.4 * x * x + y;
+        y = 0.3 * x;
+        x = xn;
+        if k >= 1000 {
+            s.push_str(&format!("{},{x:?}\n", k - 1000));
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+/// The time-series commands on a Hénon series: `dimension` gives D₂ = 1.21 ± 0.1 (Grassberger
+/// & Procaccia 1983: 1.21 ± 0.01; a 5 000-point series, m = 2, delay 1, so a looser band), with
+/// the JSON keys `d2`, `fit_range`, `embedding`, `delay`, `theiler`; `embed` has
+/// `delay_autocorrelation`, `delay_mutual_information`, `embedding_fnn` (FNN suggests m = 2
+/// for Hénon); `lyapunov --data` has `mle` and `unit` and is positive (0.419 per iteration).
+/// Bad data (missing column, constant series, malformed file) exits 2.
+#[test]
+fn time_series_commands_on_henon_data() {
+    let dir = tmp("series");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("henon.csv");
+    henon_csv(&csv, 5000);
+    let c = csv.to_str().unwrap();
+    let o = run(&[
+        "dimension",
+        "--data",
+        c,
+        "--column",
+        "x",
+        "--embedding",
+        "2",
+        "--delay",
+        "1",
+        "--theiler",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let d2 = v["d2"].as_f64().unwrap();
+    assert!((d2 - 1.21).abs() < 0.1, "D2 = {d2}");
+    assert!(v["fit_range"].as_array().unwrap().len() == 2);
+    assert_eq!(v["embedding"], 2);
+    assert_eq!(v["delay"], 1);
+    assert_eq!(v["theiler"], 0);
+
+    let o = run(&["embed", "--data", c, "--column", "x", "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["delay_autocorrelation"].is_u64());
+    assert!(v.get("delay_mutual_information").is_some());
+    assert_eq!(v["embedding_fnn"], 2);
+
+    let o = run(&[
+        "lyapunov",
+        "--data",
+        c,
+        "--column",
+        "x",
+        "--embedding",
+        "2",
+        "--delay",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["mle"].as_f64().unwrap() > 0.2, "{}", v["mle"]);
+    assert_eq!(v["unit"], "per sample");
+
+    let o = run(&["dimension", "--data", c, "--column", "nope", "--json"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no column `nope`"));
+    let flat = dir.join("flat.csv");
+    std::fs::write(&flat, format!("x\n{}", "1.0\n".repeat(500))).unwrap();
+    let o = run(&["dimension", "--data", flat.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("constant"));
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "x\n1\n2\nthree\n").unwrap();
+    let o = run(&["embed", "--data", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
