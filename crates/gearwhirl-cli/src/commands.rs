@@ -1,6 +1,7 @@
 //! The subcommands.
 
 use crate::output::OutDir;
+use crate::series::NamedSeries;
 use crate::{figures, progress, ContinuationArg, Failure, StudyArgs};
 use gearwhirl::analysis::bifurcation::{
     fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
@@ -932,14 +933,14 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
 pub(crate) fn simulated_signals(
     study: &Study,
     names: &[&str],
-) -> Result<Vec<(String, Vec<f64>, f64, String)>, Failure> {
+) -> Result<Vec<NamedSeries>, Failure> {
     with_model!(study, simulated_signals_with(study, names))
 }
 
 fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
     study: &Study,
     names: &[&str],
-) -> Result<Vec<(String, Vec<f64>, f64, String)>, Failure> {
+) -> Result<Vec<NamedSeries>, Failure> {
     let model: M = study.build()?;
     let mut settings = study.response;
     settings.record_series = true;

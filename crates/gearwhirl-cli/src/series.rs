@@ -18,6 +18,9 @@ use serde_json::{json, Value};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// A series with its name, sample interval and the unit of that interval.
+pub type NamedSeries = (String, Vec<f64>, f64, String);
+
 /// Where a series comes from.
 pub struct DataArgs<'a> {
     /// A data file, or `None` for the model.
@@ -37,7 +40,7 @@ fn series_of(
     args: &StudyArgs,
     d: &DataArgs,
     sample_interval: Option<f64>,
-) -> Result<Vec<(String, Vec<f64>, f64, String)>, Failure> {
+) -> Result<Vec<NamedSeries>, Failure> {
     if let Some(path) = d.data {
         if args.study.is_some() || args.preset.is_some() || !args.sets.is_empty() {
             return Err(Failure::Input(
