@@ -31,7 +31,7 @@
 //! On the W7 workload (Lorenz x, m = 4) 9 % of the pairs are examined.
 //!
 //! **Parallel and deterministic.** The vectors (in cell order) are split into fixed blocks
-//! of [`BLOCK`] vectors; rayon processes the blocks, each returns an integer histogram, and
+//! of 512 vectors; rayon processes the blocks, each returns an integer histogram, and
 //! the histograms are summed in block order. Integer counts make the result identical bit
 //! for bit with any number of threads (tested with 1 and 2).
 
@@ -56,10 +56,8 @@ const GRID_AXES: usize = 4;
 /// Distances computed per vectorised block.
 const LANES: usize = 16;
 
-/// Safety factor on the grid cell side over `r_max`: the cell index `⌊(x − min)/h⌋` is
-/// computed in floating point, and a side a few ulps above `r_max` guarantees that two
-/// coordinates within `r_max` never land two cells apart.
-const CELL_SAFETY: f64 = 1.0 + 1e-9;
+/// Most radii a correlation sum accepts.
+pub const MAX_RADII: usize = 4096;
 
 /// The radii at which the correlation sum is evaluated.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,8 +98,19 @@ impl Default for Radii {
 }
 
 impl Radii {
-    /// The radii for a series of sample standard deviation `sd`.
+    /// The radii for a series of sample standard deviation `sd` (at most [`MAX_RADII`]).
     pub fn resolve(&self, sd: f64) -> Result<Vec<f64>, TimeSeriesError> {
+        let count = match self {
+            Radii::LogSpaced { count, .. } | Radii::RelativeToSd { count, .. } => *count,
+            Radii::Explicit(r) => r.len(),
+        };
+        if count > MAX_RADII {
+            return Err(TimeSeriesError::invalid(
+                "radii.count",
+                count,
+                "at most 4096",
+            ));
+        }
         match self {
             Radii::LogSpaced { lo, hi, count } => log_spaced_radii(*lo, *hi, *count),
             Radii::RelativeToSd { lo, hi, count } => {
@@ -314,9 +323,12 @@ impl Grid {
                 hi[a] = hi[a].max(coord(i, a));
             }
         }
-        // Cell side ≥ r_max; enlarged until the padded grid is at most linear in n.
+        // Cell side ≥ r_max; enlarged until the padded grid is at most linear in n. The
+        // cell index ⌊(x − min)/h⌋ is computed in floating point with a relative error of
+        // a few ε on a quotient of at most `cap`, so a side larger than r_max by 16·ε·cap
+        // guarantees that two coordinates within r_max never land two cells apart.
         let cap = MAX_CELLS_PER_VECTOR * n + 64;
-        let mut h = r_max * CELL_SAFETY;
+        let mut h = r_max * (1.0 + 16.0 * f64::EPSILON * cap as f64);
         let dims = loop {
             let dims: Vec<usize> = (0..g)
                 .map(|a| {

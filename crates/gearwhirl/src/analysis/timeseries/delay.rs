@@ -303,6 +303,10 @@ mod tests {
             .all(|&v| (0.0..NOISE_AMI_BOUND).contains(&v)));
     }
 
+    /// Accepted first AMI minimum of Lorenz x at dt = 0.01: 19 ± 5 samples, a band around
+    /// the yardstick's delay (a consistency check, so it is wide).
+    const LORENZ_AMI_RANGE: std::ops::RangeInclusive<usize> = 14..=24;
+
     /// Oracle (consistency, not a published value): the first AMI minimum of the Lorenz x
     /// series at dt = 0.01 lies near the delay of the W7 yardstick (19 samples) and far
     /// before the ACF's first zero (≈ 318 samples: the slow switching between the lobes
@@ -317,7 +321,7 @@ mod tests {
             mi.first_minimum, acf.first_one_over_e, acf.first_zero
         );
         let k = mi.first_minimum.unwrap();
-        assert!((10..=25).contains(&k), "{k}");
+        assert!(LORENZ_AMI_RANGE.contains(&k), "{k}");
     }
 
     /// Oracle: the error rules of the module documentation.

@@ -501,6 +501,31 @@ mod tests {
         ));
     }
 
+    /// A 1500-point record estimates the Lorenz D₂ only roughly; the test needs ⌊D₂⌋ = 2.
+    const SHORT_RECORD_D2_RANGE: std::ops::Range<f64> = 2.0..3.0;
+
+    /// Oracle: Smith's rule for D₂ ≈ 2 needs 42² = 1764 samples; a 1500-sample Lorenz
+    /// record keeps its D₂ but carries the warning.
+    #[test]
+    fn smith_warning_on_a_short_record() {
+        let x = lorenz_x(1500);
+        let cfg = CorrelationSumConfig {
+            radii: Radii::RelativeToSd {
+                lo: 0.05,
+                hi: 0.5,
+                count: 16,
+            },
+            ..CorrelationSumConfig::new(3, 19)
+        };
+        let d = correlation_dimension(&x, &cfg, &ScalingRegionConfig::default()).unwrap();
+        eprintln!("lorenz 1500: D2 {:?}, {:?}", d.d2, d.warnings);
+        assert!(d.d2.is_some_and(|v| SHORT_RECORD_D2_RANGE.contains(&v)));
+        assert!(d
+            .warnings
+            .iter()
+            .any(|w| matches!(w, DimensionWarning::SmithCriterionNotMet(s) if !s.met)));
+    }
+
     /// Oracle: a sum with no usable radius gives a warning, not a NaN.
     #[test]
     fn too_few_pairs_is_a_warning() {

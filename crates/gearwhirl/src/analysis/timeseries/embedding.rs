@@ -175,7 +175,10 @@ fn prepare(
         .len()
         .saturating_sub(max_dimension.saturating_mul(delay));
     if n < w.saturating_add(2) {
-        let required = max_dimension * delay + w + 2;
+        let required = max_dimension
+            .saturating_mul(delay)
+            .saturating_add(w)
+            .saturating_add(2);
         return Err(TimeSeriesError::too_short(
             format!("{what} up to m = {max_dimension} with τ = {delay} and Theiler window {w}"),
             series.len(),
@@ -183,6 +186,13 @@ fn prepare(
         ));
     }
     Ok((w, stats.sd))
+}
+
+fn no_neighbours(what: &'static str) -> TimeSeriesError {
+    TimeSeriesError::NoNeighbours {
+        what,
+        reason: "every other vector is inside the Theiler window or a repeat",
+    }
 }
 
 /// Nearest admissible neighbours in dimension `d` of the first `n` delay vectors, with
@@ -260,7 +270,10 @@ pub fn false_nearest_neighbours(
             f_att += c2 as usize;
             f_any += (c1 || c2) as usize;
         }
-        let t = total.max(1) as f64;
+        if total == 0 {
+            return Err(no_neighbours("false nearest neighbours"));
+        }
+        let t = total as f64;
         out.dimensions.push(d);
         out.fraction.push(f_any as f64 / t);
         out.fraction_distance.push(f_dist as f64 / t);
@@ -378,7 +391,10 @@ pub fn cao_embedding(series: &[f64], config: &CaoConfig) -> Result<CaoEmbedding,
             sb += extra;
             count += 1;
         }
-        let c = count.max(1) as f64;
+        if count == 0 {
+            return Err(no_neighbours("Cao's method"));
+        }
+        let c = count as f64;
         e.push(sa / c);
         e_star.push(sb / c);
     }
@@ -466,6 +482,21 @@ mod tests {
         let cao = cao_embedding(&x, &CaoConfig::new(5, 1)).unwrap();
         eprintln!("noise Cao E1 {:?} E2 {:?}", cao.e1, cao.e2);
         assert!(cao.warnings.contains(&EmbeddingWarning::LooksStochastic));
+    }
+
+    /// Oracle: Smith's rule with M = m − 1 for a suggested m: a 1500-sample Lorenz record
+    /// suggests m = 3 and 1500 < 42² = 1764, so the warning is raised; 60 000 samples meet
+    /// it.
+    #[test]
+    fn smith_warning_on_a_short_record() {
+        let x = lorenz_x(1500);
+        let fnn = false_nearest_neighbours(&x, &FnnConfig::new(4, 10)).unwrap();
+        eprintln!("lorenz 1500: FNN {:?}, {:?}", fnn.fraction, fnn.warnings);
+        assert_eq!(fnn.suggested, Some(3));
+        assert!(fnn
+            .warnings
+            .iter()
+            .any(|w| matches!(w, EmbeddingWarning::SmithCriterionNotMet(s) if s.required_samples == 1764.0)));
     }
 
     /// Oracle: Smith's rule N ≥ 42^M, M = ⌊D⌋ (exact arithmetic).

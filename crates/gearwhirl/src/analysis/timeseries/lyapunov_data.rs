@@ -42,7 +42,7 @@
 //! [`LyapunovWarning::NoExponentialGrowth`] is reported. A curve still rising at its last
 //! step gets [`LyapunovWarning::NotSaturated`].
 //!
-//! **Determinism.** The references are split into fixed blocks of [`BLOCK`]; each block's
+//! **Determinism.** The references are split into fixed blocks of 1024; each block's
 //! sums are computed serially and the blocks are reduced in order, so the result does not
 //! depend on the number of threads.
 
@@ -348,7 +348,11 @@ fn prepare(
     let n = delay_vector_count(series.len(), m, tau);
     let n_ref = n.saturating_sub(max_steps);
     if n_ref < w.saturating_add(2) {
-        let required = (m - 1) * tau + max_steps + w + 2;
+        let required = (m - 1)
+            .saturating_mul(tau)
+            .saturating_add(max_steps)
+            .saturating_add(w)
+            .saturating_add(2);
         return Err(TimeSeriesError::too_short(
             format!("{what} with m = {m}, τ = {tau}, {max_steps} steps and Theiler window {w}"),
             series.len(),
@@ -505,11 +509,10 @@ pub fn kantz(series: &[f64], config: &KantzConfig) -> Result<LyapunovFromData, T
             d.sort_by(f64::total_cmp);
             let med = d[d.len() / 2];
             if !(med.is_finite() && med > 0.0) {
-                return Err(TimeSeriesError::invalid(
-                    "radius",
-                    med.sqrt(),
-                    "a positive median neighbour distance (too few or repeated vectors)",
-                ));
+                return Err(TimeSeriesError::NoNeighbours {
+                    what: "Kantz's automatic radius",
+                    reason: "most references have fewer admissible neighbours than the rank",
+                });
             }
             med.sqrt()
         }
@@ -544,11 +547,10 @@ pub fn kantz(series: &[f64], config: &KantzConfig) -> Result<LyapunovFromData, T
         });
     }
     if used == 0 {
-        return Err(TimeSeriesError::invalid(
-            "radius",
-            eps,
-            "large enough that some reference has min_neighbours neighbours",
-        ));
+        return Err(TimeSeriesError::NoNeighbours {
+            what: "Kantz's method",
+            reason: "no reference has min_neighbours neighbours within the radius",
+        });
     }
     finish(
         LyapunovMethod::Kantz,
@@ -582,11 +584,13 @@ fn finish(
         warnings.push(LyapunovWarning::Truncated { at_step: len });
     }
     if len < 3 {
-        return Err(TimeSeriesError::too_short(
-            "a divergence curve of at least 3 steps (the nearest neighbours coincide)",
-            len,
-            3,
-        ));
+        return Err(TimeSeriesError::NoNeighbours {
+            what: match method {
+                LyapunovMethod::Rosenstein => "Rosenstein's method",
+                LyapunovMethod::Kantz => "Kantz's method",
+            },
+            reason: "fewer than 3 steps of the curve have a separated pair",
+        });
     }
     let divergence: Vec<f64> = (0..len).map(|k| sum[k] / count[k] as f64).collect();
     let (first, last) = match fit {
@@ -752,7 +756,11 @@ mod tests {
         );
         let rel = (l.lambda_per_time - LORENZ_LAMBDA).abs() / LORENZ_LAMBDA;
         assert!(rel < LORENZ_LAMBDA_RELATIVE_BAND, "{}", l.lambda_per_time);
-        assert!((l.lambda_per_sample * 100.0 - l.lambda_per_time).abs() < 1e-12);
+        // Per unit time = per sample / Δt, Δt = 0.01 (rounding of one division).
+        assert!(
+            (l.lambda_per_sample / LORENZ_DT - l.lambda_per_time).abs()
+                <= f64::EPSILON * l.lambda_per_time.abs()
+        );
     }
 
     /// Oracle: as `lorenz_rosenstein`, with Kantz's method.

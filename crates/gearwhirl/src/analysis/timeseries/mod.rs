@@ -101,6 +101,15 @@ pub enum TimeSeriesError {
         /// The allowed range or form.
         expected: &'static str,
     },
+    /// No delay vector found an admissible neighbour: every candidate is inside the Theiler
+    /// window, an exact repeat of the vector, or (Kantz) farther than the radius.
+    #[error("{what}: no delay vector has an admissible neighbour ({reason})")]
+    NoNeighbours {
+        /// The estimator.
+        what: &'static str,
+        /// The likely cause.
+        reason: &'static str,
+    },
     /// The mean period (for a data-driven Theiler window) is undefined: the series crosses
     /// its mean fewer than twice, or its spectrum has no power away from zero frequency.
     #[error("the mean period of the series is undefined ({reason}); give a fixed Theiler window")]
@@ -377,6 +386,11 @@ mod tests {
         assert_eq!(TheilerWindow::MeanZeroCrossing.resolve(&s).unwrap(), 101);
     }
 
+    /// Theiler window of white noise: 4 samples (mean frequency ¼), ±1 for the scatter of
+    /// the periodogram's power-weighted mean (each bin's power is χ²₂-distributed, so the
+    /// mean frequency of 2048 bins scatters by ~1 %, but ⌈·⌉ can tip either way).
+    const NOISE_THEILER_RANGE: std::ops::RangeInclusive<usize> = 3..=5;
+
     /// Oracle: a monotone ramp never crosses its mean twice: the zero-crossing period is
     /// undefined (an error, not a NaN).
     #[test]
@@ -386,11 +400,11 @@ mod tests {
             mean_period(&ramp, PeriodMethod::MeanZeroCrossing),
             Err(TimeSeriesError::NoMeanPeriod { .. })
         ));
-        // White noise has a mean frequency near 1/4 cycle per sample: a window of a few
-        // samples.
+        // White noise has a flat spectrum on (0, ½] cycles per sample, mean frequency ¼:
+        // a window of ⌈4⌉ samples, give or take the scatter of a 4096-point periodogram.
         let w = TheilerWindow::MeanPeriod
             .resolve(&white_noise(4096, 7))
             .unwrap();
-        assert!((2..=6).contains(&w), "{w}");
+        assert!(NOISE_THEILER_RANGE.contains(&w), "{w}");
     }
 }
