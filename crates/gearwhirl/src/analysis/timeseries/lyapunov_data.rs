@@ -8,6 +8,9 @@
 //!   delay vector `X_i`, `i < n − K`, is paired with its nearest neighbour `X_j`,
 //!   `|i − j| > w`, `j < n − K` (k-d tree, `O(N log N)`), and
 //!   `y(k) = ⟨ln ‖X_{i+k} − X_{j+k}‖⟩` over the pairs with a non-zero separation.
+//!   Neighbours closer than [`REPEAT_RELATIVE_DISTANCE`] times the standard deviation are
+//!   exact repeats of the state (a periodic signal sampled commensurately, up to rounding)
+//!   and are skipped in both methods: their separation is rounding noise.
 //! - **Kantz** (*Phys. Lett. A* 185 (1994) 77): for reference vectors `X_i` (at most
 //!   [`KantzConfig::reference_points`], evenly spaced), all vectors within ε outside the
 //!   Theiler window form the neighbourhood `U_i`, and

@@ -161,7 +161,8 @@ pub enum TheilerWindow {
     Fixed(usize),
     /// One mean period `⌈1/f̄⌉` samples, with `f̄ = Σ f_k P_k / Σ P_k` the mean frequency of
     /// the power spectrum `P_k = |X_k|²` of the mean-removed series (`k ≥ 1`, cycles per
-    /// sample): the rule of nolds' `lyap_r`. The default.
+    /// sample): the rule of nolds' `lyap_r` (which zero-pads the series to 2N − 1 points
+    /// first; this estimate does not). The default.
     #[default]
     MeanPeriod,
     /// One mean period `⌈T̄⌉` samples, with `T̄` the mean interval between upward crossings
