@@ -454,10 +454,15 @@ impl Binner {
             }
             let grow = most > 1 && shift > 20 && 2 * size <= MAX_BIN_TABLE;
             if !grow {
+                // Radii below each bucket's lowest value, by one merge walk (O(size + nr)).
+                let mut below = 0usize;
                 let table = (0..size as u64)
                     .map(|b| {
                         let low = f64::from_bits((kmin + b) << shift);
-                        r2.iter().filter(|&&v| v < low).count() as u16
+                        while below < r2.len() && r2[below] < low {
+                            below += 1;
+                        }
+                        below as u16
                     })
                     .collect();
                 let mut padded = r2.clone();
@@ -782,7 +787,8 @@ pub(crate) mod tests {
     }
 
     /// Oracle: brute force over all pairs (exact integer agreement), for several
-    /// dimensions (grid of 1, 2 and 3 axes), both metrics, Theiler windows and radii that
+    /// dimensions (grids of 1 to 4 axes; m = 8 takes the general, not monomorphised,
+    /// kernel), both metrics, Theiler windows and radii that
     /// make the grid both fine and coarse.
     #[test]
     fn grid_counts_equal_brute_force() {
@@ -795,6 +801,7 @@ pub(crate) mod tests {
             (&lorenz, 5, 7, 3, 0.05, 2.0),
             (&noise, 3, 1, 0, 1e-4, 1e-2),
             (&noise, 6, 2, 5, 0.1, 3.0),
+            (&noise, 8, 1, 2, 0.5, 4.0),
         ] {
             for metric in [Metric::Euclidean, Metric::Maximum] {
                 let cfg = CorrelationSumConfig {
@@ -808,6 +815,34 @@ pub(crate) mod tests {
                 let want = brute_force_counts(series, m, tau, w, &s.radii, metric);
                 assert_eq!(s.counts, want, "m = {m}, tau = {tau}, w = {w}, {metric:?}");
             }
+        }
+    }
+
+    /// Oracle: brute force, for radii that stress the binning table: radii closer together
+    /// than the table's finest buckets (several radii per bucket), a range of 200 decades,
+    /// and a single radius.
+    #[test]
+    fn binning_edge_cases_equal_brute_force() {
+        let x = lorenz_x(1200);
+        let sd = validate_series(&x).unwrap().sd;
+        for radii in [
+            vec![
+                0.3 * sd,
+                0.3 * sd * (1.0 + 1e-13),
+                0.3 * sd * (1.0 + 2e-13),
+                0.5 * sd,
+            ],
+            vec![1e-100, 1e-3, 0.2 * sd, 1e100],
+            vec![0.25 * sd],
+        ] {
+            let cfg = CorrelationSumConfig {
+                theiler: TheilerWindow::Fixed(7),
+                radii: Radii::Explicit(radii.clone()),
+                ..CorrelationSumConfig::new(3, 9)
+            };
+            let s = correlation_sum(&x, &cfg).unwrap();
+            let want = brute_force_counts(&x, 3, 9, 7, &radii, Metric::Euclidean);
+            assert_eq!(s.counts, want, "{radii:?}");
         }
     }
 
