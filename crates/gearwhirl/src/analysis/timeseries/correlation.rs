@@ -31,7 +31,7 @@
 //! On the W7 workload (Lorenz x, m = 4) 9 % of the pairs are examined.
 //!
 //! **Parallel and deterministic.** The vectors (in cell order) are split into fixed blocks
-//! of [`BLOCK`] vectors; rayon processes the blocks, each returns an integer histogram, and
+//! of 512 vectors; rayon processes the blocks, each returns an integer histogram, and
 //! the histograms are summed in block order. Integer counts make the result identical bit
 //! for bit with any number of threads (tested with 1 and 2).
 
@@ -56,10 +56,8 @@ const GRID_AXES: usize = 4;
 /// Distances computed per vectorised block.
 const LANES: usize = 16;
 
-/// Safety factor on the grid cell side over `r_max`: the cell index `⌊(x − min)/h⌋` is
-/// computed in floating point, and a side a few ulps above `r_max` guarantees that two
-/// coordinates within `r_max` never land two cells apart.
-const CELL_SAFETY: f64 = 1.0 + 1e-9;
+/// Most radii a correlation sum accepts.
+pub const MAX_RADII: usize = 4096;
 
 /// The radii at which the correlation sum is evaluated.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,8 +98,19 @@ impl Default for Radii {
 }
 
 impl Radii {
-    /// The radii for a series of sample standard deviation `sd`.
+    /// The radii for a series of sample standard deviation `sd` (at most [`MAX_RADII`]).
     pub fn resolve(&self, sd: f64) -> Result<Vec<f64>, TimeSeriesError> {
+        let count = match self {
+            Radii::LogSpaced { count, .. } | Radii::RelativeToSd { count, .. } => *count,
+            Radii::Explicit(r) => r.len(),
+        };
+        if count > MAX_RADII {
+            return Err(TimeSeriesError::invalid(
+                "radii.count",
+                count,
+                "at most 4096",
+            ));
+        }
         match self {
             Radii::LogSpaced { lo, hi, count } => log_spaced_radii(*lo, *hi, *count),
             Radii::RelativeToSd { lo, hi, count } => {
@@ -314,9 +323,12 @@ impl Grid {
                 hi[a] = hi[a].max(coord(i, a));
             }
         }
-        // Cell side ≥ r_max; enlarged until the padded grid is at most linear in n.
+        // Cell side ≥ r_max; enlarged until the padded grid is at most linear in n. The
+        // cell index ⌊(x − min)/h⌋ is computed in floating point with a relative error of
+        // a few ε on a quotient of at most `cap`, so a side larger than r_max by 16·ε·cap
+        // guarantees that two coordinates within r_max never land two cells apart.
         let cap = MAX_CELLS_PER_VECTOR * n + 64;
-        let mut h = r_max * CELL_SAFETY;
+        let mut h = r_max * (1.0 + 16.0 * f64::EPSILON * cap as f64);
         let dims = loop {
             let dims: Vec<usize> = (0..g)
                 .map(|a| {
@@ -442,10 +454,15 @@ impl Binner {
             }
             let grow = most > 1 && shift > 20 && 2 * size <= MAX_BIN_TABLE;
             if !grow {
+                // Radii below each bucket's lowest value, by one merge walk (O(size + nr)).
+                let mut below = 0usize;
                 let table = (0..size as u64)
                     .map(|b| {
                         let low = f64::from_bits((kmin + b) << shift);
-                        r2.iter().filter(|&&v| v < low).count() as u16
+                        while below < r2.len() && r2[below] < low {
+                            below += 1;
+                        }
+                        below as u16
                     })
                     .collect();
                 let mut padded = r2.clone();
@@ -770,7 +787,8 @@ pub(crate) mod tests {
     }
 
     /// Oracle: brute force over all pairs (exact integer agreement), for several
-    /// dimensions (grid of 1, 2 and 3 axes), both metrics, Theiler windows and radii that
+    /// dimensions (grids of 1 to 4 axes; m = 8 takes the general, not monomorphised,
+    /// kernel), both metrics, Theiler windows and radii that
     /// make the grid both fine and coarse.
     #[test]
     fn grid_counts_equal_brute_force() {
@@ -783,6 +801,7 @@ pub(crate) mod tests {
             (&lorenz, 5, 7, 3, 0.05, 2.0),
             (&noise, 3, 1, 0, 1e-4, 1e-2),
             (&noise, 6, 2, 5, 0.1, 3.0),
+            (&noise, 8, 1, 2, 0.5, 4.0),
         ] {
             for metric in [Metric::Euclidean, Metric::Maximum] {
                 let cfg = CorrelationSumConfig {
@@ -796,6 +815,34 @@ pub(crate) mod tests {
                 let want = brute_force_counts(series, m, tau, w, &s.radii, metric);
                 assert_eq!(s.counts, want, "m = {m}, tau = {tau}, w = {w}, {metric:?}");
             }
+        }
+    }
+
+    /// Oracle: brute force, for radii that stress the binning table: radii closer together
+    /// than the table's finest buckets (several radii per bucket), a range of 200 decades,
+    /// and a single radius.
+    #[test]
+    fn binning_edge_cases_equal_brute_force() {
+        let x = lorenz_x(1200);
+        let sd = validate_series(&x).unwrap().sd;
+        for radii in [
+            vec![
+                0.3 * sd,
+                0.3 * sd * (1.0 + 1e-13),
+                0.3 * sd * (1.0 + 2e-13),
+                0.5 * sd,
+            ],
+            vec![1e-100, 1e-3, 0.2 * sd, 1e100],
+            vec![0.25 * sd],
+        ] {
+            let cfg = CorrelationSumConfig {
+                theiler: TheilerWindow::Fixed(7),
+                radii: Radii::Explicit(radii.clone()),
+                ..CorrelationSumConfig::new(3, 9)
+            };
+            let s = correlation_sum(&x, &cfg).unwrap();
+            let want = brute_force_counts(&x, 3, 9, 7, &radii, Metric::Euclidean);
+            assert_eq!(s.counts, want, "{radii:?}");
         }
     }
 
