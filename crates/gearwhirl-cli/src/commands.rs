@@ -163,7 +163,7 @@ fn warn_if_not_stroboscopic<M: RotorModel<N>, const N: usize>(model: &M) {
 }
 
 /// Indices of named states in a model's state vector (names were validated with the study).
-fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec<usize> {
+pub(crate) fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec<usize> {
     names
         .iter()
         .filter_map(|n| M::state_names().iter().position(|s| s == n))
@@ -229,7 +229,7 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
 }
 
 /// Writes a simulation's section, series, spectra and figures.
-fn write_simulation<M: RotorModel<N>, const N: usize>(
+pub(crate) fn write_simulation<M: RotorModel<N>, const N: usize>(
     out: &mut OutDir,
     stem: &str,
     study: &Study,
@@ -340,7 +340,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
 
 /// Benettin settings of a sweep's per-point exponent: renormalised every revolution, 10
 /// revolutions of alignment, then `recorded_revolutions` measured, per unit τ.
-fn mle_settings(study: &Study) -> gearwhirl::analysis::lyapunov::BenettinSettings {
+pub(crate) fn mle_settings(study: &Study) -> gearwhirl::analysis::lyapunov::BenettinSettings {
     let st = &study.response;
     let mut bs = gearwhirl::analysis::lyapunov::BenettinSettings::revolutions(
         st.steps_per_revolution,
@@ -563,7 +563,8 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
         match a {
             Analysis::Bifurcation { param, values, .. }
             | Analysis::Orbits { param, values, .. } => check_values(&study, param, values)?,
-            Analysis::Simulate { .. } | Analysis::Section { .. } => {}
+            Analysis::Simulate { .. } | Analysis::Section { .. } | Analysis::Diagnostics { .. } => {
+            }
         }
     }
     with_model!(study, run_with(args, &study, &text, resume))
@@ -635,6 +636,17 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                     plot,
                     *points,
                     dopri,
+                )?);
+            }
+            Analysis::Diagnostics {
+                name,
+                signals,
+                embedding,
+                delay,
+            } => {
+                eprintln!("{name}: chaos diagnostics at s = {}", study.speed_ratio);
+                results.push(crate::series::diagnostics::<M, N>(
+                    &mut out, name, study, signals, *embedding, *delay,
                 )?);
             }
             Analysis::Simulate { name, signals } => {

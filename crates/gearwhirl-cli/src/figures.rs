@@ -340,3 +340,126 @@ pub fn convergence(
     ));
     write(dir, name, &fig, study)
 }
+
+/// The diagnostics figures: log C(r) with the fitted range and the local slopes per signal;
+/// the Rosenstein divergence curves with their fits; the convergence of Benettin's exponent.
+pub fn diagnostics(
+    dir: &Path,
+    name: &str,
+    study: &Study,
+    dims: &[(
+        String,
+        gearwhirl::analysis::timeseries::dimension::CorrelationDimension,
+    )],
+    divs: &[(
+        String,
+        gearwhirl::analysis::timeseries::lyapunov_data::LyapunovFromData,
+    )],
+    system: &gearwhirl::analysis::lyapunov::LyapunovEstimate,
+) -> Result<Vec<PathBuf>, Failure> {
+    use gearwhirl_plot::{colors, Marker, Panel, Series};
+    let mut panels = Vec::new();
+    for (sig, d) in dims {
+        let all: Vec<(f64, f64)> = d
+            .sum
+            .radii
+            .iter()
+            .zip(&d.sum.c)
+            .filter(|(_, c)| **c > 0.0)
+            .map(|(r, c)| (r.log10(), c.log10()))
+            .collect();
+        let fit: Vec<(f64, f64)> = match d.fit_range {
+            Some((lo, hi)) => all
+                .iter()
+                .copied()
+                .filter(|(lr, _)| *lr >= lo.log10() - 1e-12 && *lr <= hi.log10() + 1e-12)
+                .collect(),
+            None => Vec::new(),
+        };
+        let title = match d.d2 {
+            Some(v) => format!("{sig}: D₂ = {v:.3} (m = {})", d.sum.embedding),
+            None => format!("{sig}: no D₂ (see warnings; m = {})", d.sum.embedding),
+        };
+        panels.push(
+            Panel::new(title, "log₁₀ r / C", "log₁₀ C(r)")
+                .with_series(Series::line_and_points("", all).with_color(colors::BLUE))
+                .with_series(
+                    Series::points("fit range", fit)
+                        .with_color(colors::RED)
+                        .with_marker(Marker::Dot),
+                ),
+        );
+        let slopes: Vec<(f64, f64)> = d
+            .local_slopes
+            .iter()
+            .map(|(r, sl)| (r.log10(), *sl))
+            .collect();
+        panels.push(
+            Panel::new(
+                format!("{sig}: local slopes"),
+                "log₁₀ r / C",
+                "d ln C / d ln r",
+            )
+            .with_series(Series::line_and_points("", slopes).with_color(colors::GREEN)),
+        );
+    }
+    let mut fig = Figure::new(panels, 2);
+    fig.title = Some(format!(
+        "Correlation sums and local slopes, s = {}",
+        study.speed_ratio
+    ));
+    let mut paths = write(dir, &format!("{name}-dimension"), &fig, study)?;
+
+    let mut panels = Vec::new();
+    for (sig, ro) in divs {
+        let dt = ro.sample_interval;
+        let curve: Vec<(f64, f64)> = ro
+            .steps
+            .iter()
+            .zip(&ro.divergence)
+            .map(|(&k, &y)| (k as f64 * dt, y))
+            .collect();
+        let (a, b) = ro.fit_range;
+        let fit: Vec<(f64, f64)> = curve
+            .iter()
+            .copied()
+            .filter(|(t, _)| *t >= a as f64 * dt - 1e-12 && *t <= b as f64 * dt + 1e-12)
+            .collect();
+        panels.push(
+            Panel::new(
+                format!(
+                    "{sig}: λ₁ = {:.4} per unit τ (Rosenstein)",
+                    ro.lambda_per_time
+                ),
+                "time τ",
+                "⟨ln divergence⟩",
+            )
+            .with_series(Series::line("", curve).with_color(colors::BLUE))
+            .with_series(
+                Series::points("fit", fit)
+                    .with_color(colors::RED)
+                    .with_marker(Marker::Dot),
+            ),
+        );
+    }
+    let conv: Vec<(f64, f64)> = system
+        .convergence
+        .iter()
+        .map(|&(t, l)| (t / std::f64::consts::TAU, l))
+        .collect();
+    panels.push(
+        Panel::new(
+            format!("model: λ₁ = {:.4} per unit τ (Benettin)", system.mle),
+            "revolutions measured",
+            "running λ₁ / (1/τ)",
+        )
+        .with_series(Series::line("", conv).with_color(colors::BLUE)),
+    );
+    let mut fig = Figure::new(panels, 2);
+    fig.title = Some(format!(
+        "Largest Lyapunov exponent: divergence curves and convergence, s = {}",
+        study.speed_ratio
+    ));
+    paths.extend(write(dir, &format!("{name}-lyapunov"), &fig, study)?);
+    Ok(paths)
+}

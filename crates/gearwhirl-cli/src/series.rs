@@ -266,3 +266,92 @@ pub fn lyapunov_data(
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// The `diagnostics` analysis: simulate, then for each signal D₂ and Rosenstein's exponent,
+/// and Benettin's exponent of the model; data, figures and a JSON summary.
+pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize>(
+    out: &mut crate::output::OutDir,
+    name: &str,
+    study: &gearwhirl::config::Study,
+    signals: &[String],
+    embedding: usize,
+    delay: Option<usize>,
+) -> Result<Value, Failure> {
+    use crate::commands::{indices, mle_settings, write_simulation};
+    use gearwhirl::analysis::response::run_response;
+    use gearwhirl::integrate::rk4::Rk4Config;
+    let model: M = study.build()?;
+    let mut settings = study.response;
+    settings.record_series = true;
+    let r = run_response(&model, study.initial_state_of(&model)?, &settings);
+    if !r.report.status.is_ok() {
+        return Err(Failure::Compute(format!(
+            "{name}: simulation {}",
+            r.report.status
+        )));
+    }
+    let idx = indices::<M, N>(signals);
+    write_simulation::<M, N>(out, name, study, &r, &idx)?;
+    let series = r.series.as_ref().expect("recorded");
+    let dt = settings.step() * series.every as f64;
+    let cfg = Rk4Config {
+        step: settings.step(),
+        mode: settings.mode,
+    };
+    let bs = mle_settings(study);
+    let system = model
+        .largest_lyapunov(0.0, r.report.x, &cfg, &bs)
+        .map_err(|e| Failure::Compute(format!("{name}: Lyapunov exponent: {e}")))?;
+    let mut per_signal = Vec::new();
+    let mut dim_curves = Vec::new();
+    let mut div_curves = Vec::new();
+    for (&i, sig) in idx.iter().zip(signals) {
+        let x = series.column(i);
+        let tau = match delay {
+            Some(d) => d,
+            None => default_delay(sig, &x)?,
+        };
+        let d2 = correlation_dimension(
+            &x,
+            &CorrelationSumConfig::new(embedding, tau),
+            &ScalingRegionConfig::default(),
+        )
+        .map_err(|e| ts_err(sig, e))?;
+        let mut rc = RosensteinConfig::new(embedding, tau, (x.len() / 20).clamp(10, 500));
+        rc.sample_interval = dt;
+        let ro = rosenstein(&x, &rc).map_err(|e| ts_err(sig, e))?;
+        let warnings: Vec<String> = d2
+            .warnings
+            .iter()
+            .map(|w| format!("D2: {w}"))
+            .chain(ro.warnings.iter().map(|w| format!("Rosenstein: {w}")))
+            .collect();
+        per_signal.push(json!({
+            "signal": sig,
+            "d2": d2.d2,
+            "fit_range": d2.fit_range.map(|(a, b)| vec![a, b]),
+            "embedding": embedding,
+            "delay": tau,
+            "theiler": d2.sum.theiler,
+            "mle_rosenstein": ro.lambda_per_time,
+            "mle_rosenstein_per_revolution": ro.lambda_per_time * std::f64::consts::TAU,
+            "mle_unit": "1/τ (per unit dimensionless time)",
+            "warnings": warnings,
+        }));
+        dim_curves.push((sig.clone(), d2));
+        div_curves.push((sig.clone(), ro));
+    }
+    let paths =
+        crate::figures::diagnostics(&out.dir, name, study, &dim_curves, &div_curves, &system)?;
+    out.figures(&paths);
+    Ok(json!({
+        "kind": "diagnostics",
+        "name": name,
+        "speed_ratio": study.speed_ratio,
+        "mle": system.mle,
+        "unit": system.unit,
+        "mle_per_revolution": system.per_revolution,
+        "mle_method": system.method,
+        "signals": per_signal,
+    }))
+}

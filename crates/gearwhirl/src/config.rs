@@ -369,6 +369,24 @@ pub enum RawAnalysis {
         #[serde(default = "default_atol")]
         atol: f64,
     },
+    /// The chaos diagnostics at the study's operating point (seed-000 Figs. 7–9 analogue):
+    /// orbits, Poincaré points, spectra, and for each signal the correlation dimension D₂ (with
+    /// its log C–log r curve and local slopes) and the largest Lyapunov exponent from the series
+    /// (Rosenstein), plus the model's exponent from the equations (Benettin).
+    Diagnostics {
+        /// File-name stem (default `diagnostics`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// Signals (default x_b, x_g, x_r: the bearing, gear and rotor centres).
+        #[serde(default = "default_signals")]
+        signals: Vec<String>,
+        /// Embedding dimension of D₂ and Rosenstein (default 4).
+        #[serde(default = "default_embedding")]
+        embedding: usize,
+        /// Delay in samples (default: automatic, per signal).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        delay: Option<usize>,
+    },
     /// Time series, section and spectra at the study's operating point.
     Simulate {
         /// File-name stem (default `simulate`).
@@ -385,6 +403,9 @@ fn default_continuation() -> Continuation {
 }
 fn default_signals() -> Vec<String> {
     vec!["x_b".into(), "x_g".into(), "x_r".into()]
+}
+fn default_embedding() -> usize {
+    4
 }
 fn default_direction() -> String {
     "rising".into()
@@ -462,6 +483,17 @@ pub enum Analysis {
         points: usize,
         /// DOPRI5 settings.
         dopri: crate::integrate::dopri::DopriConfig,
+    },
+    /// Chaos diagnostics.
+    Diagnostics {
+        /// File stem.
+        name: String,
+        /// Signals (state names).
+        signals: Vec<String>,
+        /// Embedding dimension.
+        embedding: usize,
+        /// Fixed delay, or automatic.
+        delay: Option<usize>,
     },
     /// Time series + section + spectra.
     Simulate {
@@ -952,6 +984,25 @@ impl RawStudy {
                         plot: [plot[0].clone(), plot[1].clone()],
                         points: *points,
                         dopri,
+                    }
+                }
+                RawAnalysis::Diagnostics {
+                    name,
+                    signals,
+                    embedding,
+                    delay,
+                } => {
+                    if *embedding == 0 {
+                        return Err(InputError::range(at("embedding"), embedding, ">= 1"));
+                    }
+                    if *delay == Some(0) {
+                        return Err(InputError::range(at("delay"), 0, ">= 1"));
+                    }
+                    Analysis::Diagnostics {
+                        name: name.clone().unwrap_or_else(|| "diagnostics".into()),
+                        signals: signal_indices(&at("signals"), signals)?,
+                        embedding: *embedding,
+                        delay: *delay,
                     }
                 }
                 RawAnalysis::Simulate { name, signals } => Analysis::Simulate {
