@@ -31,9 +31,11 @@
 pub mod correlation;
 pub mod delay;
 pub mod dimension;
+mod divergence_fit;
 pub mod embedding;
 pub mod lyapunov_data;
 mod neighbours;
+mod pair_count;
 
 #[cfg(test)]
 pub(crate) mod testdata;
