@@ -489,3 +489,54 @@ fn time_series_commands_on_henon_data() {
     assert!(o.stdout.is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The `diagnostics` analysis writes the D₂ and Lyapunov figures with the orbit/spectrum set,
+/// and reports per signal `d2` (or null with a warning), `fit_range`, `mle_rosenstein`, and the
+/// model's `mle` with its unit. At s = 0.33 the model's exponent is positive (chaotic window of
+/// the default set; 1.16 per unit τ in the full-length run): asserted by sign only (short run).
+#[test]
+fn diagnostics_analysis_writes_dimension_and_lyapunov_figures() {
+    let dir = tmp("diag");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "preset = \"water-gear-rotor\"\n[model]\nspeed_ratio = 0.33\n[integration]\ntransient_revolutions = 100\nrecorded_revolutions = 20\n\
+         [[analysis]]\nkind = \"diagnostics\"\nsignals = [\"x_b\", \"x_r\"]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a = &v["analyses"][0];
+    assert_eq!(a["kind"], "diagnostics");
+    assert!(a["mle"].as_f64().unwrap() > 0.0);
+    assert!(a["unit"].as_str().unwrap().contains("τ"));
+    let sigs = a["signals"].as_array().unwrap();
+    assert_eq!(sigs.len(), 2);
+    for s in sigs {
+        assert!(s["d2"].is_f64() || !s["warnings"].as_array().unwrap().is_empty());
+        assert!(s["mle_rosenstein"].is_f64());
+    }
+    for f in [
+        "diagnostics-dimension.png",
+        "diagnostics-lyapunov.svg",
+        "diagnostics-orbits.png",
+        "diagnostics-spectrum.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
