@@ -1,7 +1,8 @@
 //! Known answers (reference-values.md §1, §5) and invariants of the Lyapunov estimators.
 //!
-//! Fast tests run by default (`cargo test -p gearwhirl --lib lyapunov`); the long, tighter
-//! runs are `#[ignore]`d:
+//! Tests run by default (`cargo test -p gearwhirl --lib lyapunov`), including the long Lorenz
+//! (T = 20 000) and Rössler (T = 200 000) runs, about 1 s each in the optimised test profile;
+//! the long rotor runs are `#[ignore]`d:
 //! `cargo test -p gearwhirl --release --lib lyapunov -- --ignored`.
 
 use super::*;
@@ -85,9 +86,8 @@ fn lorenz_spectrum_fast() {
 
 /// Oracle: as [`lorenz_spectrum_fast`], with the tolerances of reference-values §1 for
 /// T ≥ 10⁴: λ₁ within 1 %, λ₃ within 0.5 %, |λ₂| < 0.01, Σλ = −(σ + 1 + β) to 1e-6.
-/// Run with `cargo test -p gearwhirl --release --lib lyapunov -- --ignored`.
+/// Runs by default (about 1 s in the optimised test profile): the 1 % / 0.5 % check.
 #[test]
-#[ignore = "long run (T = 20 000): cargo test -p gearwhirl --release --lib lyapunov -- --ignored"]
 fn lorenz_spectrum_long() {
     /// Reference-values test design item 3: 1 % on λ₁ for long runs.
     const LAMBDA1_REL: f64 = 0.01;
@@ -188,9 +188,8 @@ fn rossler_lambda1_fast() {
 
 /// Oracle: reference-values §1, Rössler λ₁ = 0.0714 within 3 % for T ≥ 10⁵, and the zero
 /// exponent |λ₂| < 0.01. Run with
-/// `cargo test -p gearwhirl --release --lib lyapunov -- --ignored`.
+/// Runs by default (about 1 s in the optimised test profile).
 #[test]
-#[ignore = "long run (T = 200 000): cargo test -p gearwhirl --release --lib lyapunov -- --ignored"]
 fn rossler_lambda1_long() {
     /// Reference-values test design item 3: 3 % for Rössler.
     const LAMBDA1_REL: f64 = 0.03;
