@@ -358,6 +358,137 @@ fn class_of(p: &SweepPoint) -> Option<ResponseClass> {
         .then(|| classify(&p.section, &[0, 4, 6], p.mle, &ClassifySettings::default()))
 }
 
+/// The study at a grid cell (two parameters set).
+fn study_at_cell(
+    study: &Study,
+    x: &(SweepParameter, Vec<f64>),
+    y: &(SweepParameter, Vec<f64>),
+    k: usize,
+) -> Result<Study, String> {
+    let (ix, iy) = (k % x.1.len(), k / x.1.len());
+    study
+        .raw
+        .with_parameter(&x.0, x.1[ix])
+        .and_then(|r| r.with_parameter(&y.0, y.1[iy]))
+        .and_then(|r| r.validate())
+        .map_err(|e| e.to_string())
+}
+
+/// Validates every cell of a map up front.
+fn check_grid(
+    study: &Study,
+    x: &(SweepParameter, Vec<f64>),
+    y: &(SweepParameter, Vec<f64>),
+) -> Result<(), Failure> {
+    for k in 0..x.1.len() * y.1.len() {
+        study_at_cell(study, x, y, k).map_err(|e| Failure::Input(format!("map cell {k}: {e}")))?;
+    }
+    Ok(())
+}
+
+/// A two-parameter map: every cell is a fresh-start point of a sweep over the cell index
+/// (parallel, resumable, identical bit for bit on any thread count), classified by its section
+/// and exponent.
+fn map_grid<M: RotorModel<N>, const N: usize>(
+    out: &mut OutDir,
+    name: &str,
+    study: &Study,
+    x: &(SweepParameter, Vec<f64>),
+    y: &(SweepParameter, Vec<f64>),
+    mle: bool,
+    store: &DirectoryStore,
+) -> Result<Value, Failure> {
+    let cells = x.1.len() * y.1.len();
+    let index: Vec<f64> = (0..cells).map(|k| k as f64).collect();
+    let bar = progress::bar(cells as u64, "map");
+    let tick = |_: &SweepPoint| bar.inc(1);
+    let build = |v: f64| -> Result<(M, [f64; N]), String> {
+        let s = study_at_cell(study, x, y, v as usize)?;
+        let m: M = s.build().map_err(|e| e.to_string())?;
+        let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
+        Ok((m, x0))
+    };
+    let opts = SweepOptions {
+        continuation: Continuation::None,
+        store: Some(store),
+        progress: &tick,
+        reliability_tolerance: study.tolerance,
+        parallel: true,
+        fingerprint: fingerprint(&format!("{:?}|map|{:?}|{:?}|mle={mle}", study.raw, x, y)),
+        mle: mle.then(|| mle_settings(study)),
+    };
+    let d = run_sweep("cell", &index, build, &study.response, &opts);
+    bar.finish_and_clear();
+    let mut rows = Vec::with_capacity(cells);
+    let mut lines = vec![format!(
+        "{},{},status,class,mle_per_tau",
+        x.0.short(),
+        y.0.short()
+    )];
+    let mut classed = Vec::with_capacity(cells);
+    for p in &d.points {
+        let k = p.index;
+        let (vx, vy) = (x.1[k % x.1.len()], y.1[k / x.1.len()]);
+        let class = class_of(p);
+        lines.push(format!(
+            "{vx:?},{vy:?},{},{},{}",
+            p.status.label,
+            class.map(|c| c.name()).unwrap_or_default(),
+            p.mle.map(|m| format!("{m:?}")).unwrap_or_default()
+        ));
+        rows.push(json!({
+            "x": vx, "y": vy, "status": p.status.label,
+            "class": class.map(|c| c.name()), "mle": p.mle,
+        }));
+        if let Some(c) = class {
+            classed.push((vx, vy, c.colour_index()));
+        }
+    }
+    let csv = format!("{name}.csv");
+    out.text(&csv, &(lines.join("\n") + "\n"))?;
+    let paths = figures::class_map(
+        &out.dir,
+        name,
+        study,
+        (&x.0.label(), &y.0.label()),
+        classed,
+        (x.1.len(), y.1.len()),
+    )?;
+    out.figures(&paths);
+    Ok(json!({
+        "kind": "map",
+        "name": name,
+        "x": x.0.short(),
+        "y": y.0.short(),
+        "cells": rows,
+        "file": csv,
+        "mle_unit": "1/τ (per unit dimensionless time)",
+    }))
+}
+
+/// `gearwhirl map STUDY.toml`: runs the study's `map` analyses.
+pub fn map(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
+    if args.study.is_none() {
+        return Err(Failure::Input(
+            "`map` needs a study file with a [[analysis]] of kind \"map\"".into(),
+        ));
+    }
+    let (study, text) = load(args)?;
+    let mut any = false;
+    for a in &study.analyses {
+        if let Analysis::Map { x, y, .. } = a {
+            check_grid(&study, x, y)?;
+            any = true;
+        }
+    }
+    if !any {
+        return Err(Failure::Input(
+            "the study lists no [[analysis]] of kind \"map\"".into(),
+        ));
+    }
+    with_model!(study, run_with(args, &study, &text, resume, true))
+}
+
 /// Validates every sweep value up front so that bad input produces no output at all.
 fn check_values(study: &Study, param: &SweepParameter, values: &[f64]) -> Result<(), Failure> {
     for &v in values {
@@ -563,11 +694,12 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
         match a {
             Analysis::Bifurcation { param, values, .. }
             | Analysis::Orbits { param, values, .. } => check_values(&study, param, values)?,
+            Analysis::Map { x, y, .. } => check_grid(&study, x, y)?,
             Analysis::Simulate { .. } | Analysis::Section { .. } | Analysis::Diagnostics { .. } => {
             }
         }
     }
-    with_model!(study, run_with(args, &study, &text, resume))
+    with_model!(study, run_with(args, &study, &text, resume, false))
 }
 
 fn run_with<M: RotorModel<N>, const N: usize>(
@@ -575,6 +707,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
     study: &Study,
     text: &str,
     resume: bool,
+    maps_only: bool,
 ) -> Result<ExitCode, Failure> {
     let clock = Instant::now();
     warn_if_not_stroboscopic(&study.build::<M, N>()?);
@@ -582,7 +715,21 @@ fn run_with<M: RotorModel<N>, const N: usize>(
     let mut out = OutDir::create(&dir)?;
     let mut results = Vec::new();
     for a in &study.analyses {
+        if maps_only && !matches!(a, Analysis::Map { .. }) {
+            continue;
+        }
         match a {
+            Analysis::Map { name, x, y, mle } => {
+                eprintln!(
+                    "{name}: {} × {} map over {} × {} values",
+                    x.0.short(),
+                    y.0.short(),
+                    x.1.len(),
+                    y.1.len()
+                );
+                let store = store_for(&dir, name, resume)?;
+                results.push(map_grid::<M, N>(&mut out, name, study, x, y, *mle, &store)?);
+            }
             Analysis::Bifurcation {
                 name,
                 param,

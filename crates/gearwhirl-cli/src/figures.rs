@@ -463,3 +463,45 @@ pub fn diagnostics(
     paths.extend(write(dir, &format!("{name}-lyapunov"), &fig, study)?);
     Ok(paths)
 }
+
+/// A two-parameter class map: one filled square per cell, coloured by the response class.
+pub fn class_map(
+    dir: &Path,
+    name: &str,
+    study: &Study,
+    (xl, yl): (&str, &str),
+    cells: Vec<(f64, f64, u8)>,
+    (nx, ny): (usize, usize),
+) -> Result<Vec<PathBuf>, Failure> {
+    use gearwhirl_plot::{colors, LegendEntry, Marker, Panel, Series, SeriesKind};
+    // Square side in pixels so that neighbouring cells touch on the default panel size.
+    let side = (560 / nx.max(ny).max(1)).clamp(2, 40) as u32;
+    let mut panel = Panel::new("", xl, yl);
+    let mut legend = Vec::new();
+    for (k, label) in ResponseClass::COLOUR_NAMES.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = cells
+            .iter()
+            .filter(|c| c.2 as usize == k)
+            .map(|c| (c.0, c.1))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let color = colors::class_color(k);
+        panel = panel.with_series(
+            Series::points("", pts)
+                .with_color(color)
+                .with_marker(Marker::Square(side)),
+        );
+        legend.push(LegendEntry {
+            label: label.to_string(),
+            color,
+            kind: SeriesKind::Points,
+            marker: Marker::Square(6),
+        });
+    }
+    let mut fig = Figure::new(vec![panel], 1);
+    fig.legend = legend;
+    fig.title = Some(format!("Response class over {xl} and {yl}"));
+    write(dir, name, &fig, study)
+}

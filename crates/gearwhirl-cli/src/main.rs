@@ -155,6 +155,14 @@ enum Command {
         #[arg(long, default_value_t = 10)]
         max_dimension: usize,
     },
+    /// Two-parameter maps (response class and MLE on a grid) listed in a study file.
+    Map {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Finish an interrupted map: reuse the cells already saved in the output folder.
+        #[arg(long)]
+        resume: bool,
+    },
     /// List every study-file key with its default value.
     Keys,
 }
@@ -228,6 +236,7 @@ fn main() -> ExitCode {
             };
             series::embed(&study, &d, max_dimension, data.delay)
         }
+        Command::Map { study, resume } => commands::map(&study, resume),
         Command::Keys => commands::keys(),
     };
     match result {

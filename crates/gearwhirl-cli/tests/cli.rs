@@ -540,3 +540,59 @@ fn diagnostics_analysis_writes_dimension_and_lyapunov_figures() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `gearwhirl map` runs a study's two-parameter map: one cell per (x, y) with status, class and
+/// MLE, a CSV with a row per cell and a figure; the period-1 corner (s = 1.0, large damping) is
+/// classified period-1 with a negative exponent; a study without a map is bad input (exit 2).
+#[test]
+fn map_writes_a_class_grid() {
+    let dir = tmp("map");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("m.toml");
+    std::fs::write(
+        &study,
+        "preset = \"water-gear-rotor\"\n[integration]\ntransient_revolutions = 150\nrecorded_revolutions = 10\n\
+         [[analysis]]\nkind = \"map\"\nx = \"s\"\nx_from = 0.6\nx_to = 1.0\nx_steps = 3\ny = \"xi_r\"\ny_from = 0.1\ny_to = 0.3\ny_steps = 2\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run(&[
+        "map",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let cells = v["analyses"][0]["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 6);
+    let corner = cells
+        .iter()
+        .find(|c| c["x"] == 1.0 && c["y"] == 0.3)
+        .unwrap();
+    assert_eq!(corner["class"], "period-1");
+    assert!(corner["mle"].as_f64().unwrap() < 0.0);
+    assert_eq!(
+        std::fs::read_to_string(out.join("map-s-xi_r.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        7
+    );
+    assert!(out.join("map-s-xi_r.png").exists());
+    let plain = dir.join("plain.toml");
+    std::fs::write(
+        &plain,
+        "preset = \"water-gear-rotor\"\n[[analysis]]\nkind = \"simulate\"\n",
+    )
+    .unwrap();
+    let o = run(&["map", plain.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -342,6 +342,32 @@ pub enum RawAnalysis {
         #[serde(default = "default_orbit_revs")]
         revolutions_shown: u32,
     },
+    /// A two-parameter map: the response class (and largest Lyapunov exponent) on a grid over
+    /// two parameters, e.g. the speed ratio and the damping ratio.
+    Map {
+        /// File-name stem (default `map-<x>-<y>`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        /// First (horizontal) parameter.
+        x: String,
+        /// Its first value.
+        x_from: f64,
+        /// Its last value.
+        x_to: f64,
+        /// Its number of values.
+        x_steps: usize,
+        /// Second (vertical) parameter.
+        y: String,
+        /// Its first value.
+        y_from: f64,
+        /// Its last value.
+        y_to: f64,
+        /// Its number of values.
+        y_steps: usize,
+        /// Compute the MLE per cell (default true: it separates quasi-periodic from chaotic).
+        #[serde(default = "default_true")]
+        mle: bool,
+    },
     /// A hyperplane Poincaré section (`signal = value`, crossed in `direction`) by DOPRI5 at the
     /// study's operating point, after `integration.transient_revolutions`, for up to
     /// `integration.recorded_revolutions` or `points` crossings.
@@ -403,6 +429,9 @@ fn default_continuation() -> Continuation {
 }
 fn default_signals() -> Vec<String> {
     vec!["x_b".into(), "x_g".into(), "x_r".into()]
+}
+fn default_true() -> bool {
+    true
 }
 fn default_embedding() -> usize {
     4
@@ -483,6 +512,17 @@ pub enum Analysis {
         points: usize,
         /// DOPRI5 settings.
         dopri: crate::integrate::dopri::DopriConfig,
+    },
+    /// Two-parameter map.
+    Map {
+        /// File stem.
+        name: String,
+        /// Horizontal parameter and its values.
+        x: (SweepParameter, Vec<f64>),
+        /// Vertical parameter and its values.
+        y: (SweepParameter, Vec<f64>),
+        /// Compute the MLE per cell.
+        mle: bool,
     },
     /// Chaos diagnostics.
     Diagnostics {
@@ -984,6 +1024,31 @@ impl RawStudy {
                         plot: [plot[0].clone(), plot[1].clone()],
                         points: *points,
                         dopri,
+                    }
+                }
+                RawAnalysis::Map {
+                    name,
+                    x,
+                    x_from,
+                    x_to,
+                    x_steps,
+                    y,
+                    y_from,
+                    y_to,
+                    y_steps,
+                    mle,
+                } => {
+                    let px = SweepParameter::parse(x)?;
+                    let py = SweepParameter::parse(y)?;
+                    let vx = sweep_values(&at("x_"), *x_from, *x_to, *x_steps)?;
+                    let vy = sweep_values(&at("y_"), *y_from, *y_to, *y_steps)?;
+                    Analysis::Map {
+                        name: name
+                            .clone()
+                            .unwrap_or_else(|| format!("map-{}-{}", px.short(), py.short())),
+                        x: (px, vx),
+                        y: (py, vy),
+                        mle: *mle,
                     }
                 }
                 RawAnalysis::Diagnostics {
