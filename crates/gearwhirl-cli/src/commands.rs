@@ -693,7 +693,11 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
     for a in &study.analyses {
         match a {
             Analysis::Bifurcation { param, values, .. }
-            | Analysis::Orbits { param, values, .. } => check_values(&study, param, values)?,
+            | Analysis::Orbits { param, values, .. }
+            | Analysis::Diagnostics {
+                at: Some((param, values)),
+                ..
+            } => check_values(&study, param, values)?,
             Analysis::Map { x, y, .. } => check_grid(&study, x, y)?,
             Analysis::Simulate { .. } | Analysis::Section { .. } | Analysis::Diagnostics { .. } => {
             }
@@ -790,12 +794,28 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                 signals,
                 embedding,
                 delay,
-            } => {
-                eprintln!("{name}: chaos diagnostics at s = {}", study.speed_ratio);
-                results.push(crate::series::diagnostics::<M, N>(
-                    &mut out, name, study, signals, *embedding, *delay,
-                )?);
-            }
+                at,
+            } => match at {
+                None => {
+                    eprintln!("{name}: chaos diagnostics at s = {}", study.speed_ratio);
+                    results.push(crate::series::diagnostics::<M, N>(
+                        &mut out, name, study, signals, *embedding, *delay,
+                    )?);
+                }
+                Some((param, values)) => {
+                    for v in values {
+                        let s = study.at(param, *v)?;
+                        let stem = format!("{name}-{}{v}", param.short());
+                        eprintln!("{stem}: chaos diagnostics at {} = {v}", param.short());
+                        let mut r = crate::series::diagnostics::<M, N>(
+                            &mut out, &stem, &s, signals, *embedding, *delay,
+                        )?;
+                        r["parameter"] = json!(param.short());
+                        r["value"] = json!(v);
+                        results.push(r);
+                    }
+                }
+            },
             Analysis::Simulate { name, signals } => {
                 eprintln!("{name}: s = {}", study.speed_ratio);
                 let model: M = study.build()?;

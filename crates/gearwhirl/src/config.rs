@@ -412,6 +412,13 @@ pub enum RawAnalysis {
         /// Delay in samples (default: automatic, per signal).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         delay: Option<usize>,
+        /// Optionally repeat the diagnostics at several values of a parameter (e.g.
+        /// `param = "xi_r"`, `values = [0.02, 0.1, 0.3]`: the chosen damping ratios).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        param: Option<String>,
+        /// The values of `param`.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        values: Vec<f64>,
     },
     /// Time series, section and spectra at the study's operating point.
     Simulate {
@@ -534,6 +541,8 @@ pub enum Analysis {
         embedding: usize,
         /// Fixed delay, or automatic.
         delay: Option<usize>,
+        /// Parameter values to repeat the diagnostics at (empty: the study's point only).
+        at: Option<(SweepParameter, Vec<f64>)>,
     },
     /// Time series + section + spectra.
     Simulate {
@@ -1056,7 +1065,24 @@ impl RawStudy {
                     signals,
                     embedding,
                     delay,
+                    param,
+                    values,
                 } => {
+                    let at_values = match (param, values.is_empty()) {
+                        (None, true) => None,
+                        (Some(p), false) => {
+                            for v in values {
+                                require_finite(&at("values"), *v)?;
+                            }
+                            Some((SweepParameter::parse(p)?, values.clone()))
+                        }
+                        _ => {
+                            return Err(InputError::invalid(
+                                at("param"),
+                                "give both `param` and a non-empty `values`, or neither",
+                            ))
+                        }
+                    };
                     if *embedding == 0 {
                         return Err(InputError::range(at("embedding"), embedding, ">= 1"));
                     }
@@ -1068,6 +1094,7 @@ impl RawStudy {
                         signals: signal_indices(&at("signals"), signals)?,
                         embedding: *embedding,
                         delay: *delay,
+                        at: at_values,
                     }
                 }
                 RawAnalysis::Simulate { name, signals } => Analysis::Simulate {
