@@ -9,6 +9,7 @@
 //! *result* says what came out (in [`analysis`]).
 
 pub mod analysis;
+pub mod autodiff;
 pub mod config;
 pub mod error;
 pub mod integrate;

@@ -31,9 +31,11 @@
 //! system's own `jacobian` wherever it returns `true` and falls back to central finite
 //! differences of `rhs_with` (or `iterate`) where it returns `false`;
 //! [`JacobianSource::FiniteDifference`] always differences. The spectrum reports how many
-//! Jacobians of each kind it evaluated. **Forward-mode dual numbers are not implemented**:
-//! the systems' right-hand sides are written for `f64` only, so automatic differentiation
-//! would need a second, scalar-generic trait; finite differences are the fallback.
+//! Jacobians of each kind it evaluated. **Forward-mode dual numbers**: a system whose
+//! right-hand side is also written generically ([`crate::autodiff::GenericRhs`]) gets an exact
+//! Jacobian by wrapping it in [`crate::autodiff::DualJacobian`], which the QR method then uses
+//! as its analytic Jacobian (a test compares the spectra); finite differences remain the
+//! fallback for the rest.
 //!
 //! **Units.** Exponents use the natural logarithm. Flows report them per unit of the system's
 //! time ([`TimeBase::UnitTime`], unit `"1/t (per unit time)"`), or, for the rotor models in
