@@ -11,9 +11,10 @@
 //! **Non-periodic responses** are split by the sign of the largest Lyapunov exponent when it is
 //! known: λ > `chaos_threshold` → chaotic; |λ| ≤ threshold → quasi-periodic (a torus: one zero
 //! exponent, the section fills closed curves); λ < −threshold with no period found → a
-//! long-period or still-converging periodic response (`NonPeriodic`). Without an exponent a
-//! non-periodic response stays `NonPeriodic` (the section alone cannot tell a torus from a
-//! strange attractor reliably).
+//! long-period or still-converging periodic response (`NonPeriodic`). Without an exponent the
+//! section's structure decides: points on one closed curve ([`section_is_closed_curve`]) →
+//! quasi-periodic, otherwise `NonPeriodic` (a strange attractor and a multi-loop torus are
+//! not told apart without the exponent).
 
 use serde::{Deserialize, Serialize};
 
@@ -131,7 +132,66 @@ pub fn detect_period(
     })
 }
 
-/// Classifies section points, with the largest Lyapunov exponent when known.
+/// Whether section points projected on the plane of components `(a, b)` lie on one closed
+/// curve around their centroid (the section of a torus): sorted by angle about the centroid,
+/// the closed polyline through them is at most `1.5×` the perimeter of their convex hull.
+/// Points scattered over an area (a strange attractor's section, or noise) give a polyline many
+/// times longer. Needs at least 16 points.
+pub fn section_is_closed_curve(points: &[Vec<f64>], (a, b): (usize, usize)) -> bool {
+    let n = points.len();
+    if n < 16 {
+        return false;
+    }
+    let (cx, cy) = points
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p[a], y + p[b]));
+    let (cx, cy) = (cx / n as f64, cy / n as f64);
+    let mut pts: Vec<(f64, f64)> = points.iter().map(|p| (p[a], p[b])).collect();
+    pts.sort_by(|p, q| {
+        (p.1 - cy)
+            .atan2(p.0 - cx)
+            .total_cmp(&(q.1 - cy).atan2(q.0 - cx))
+    });
+    let closed = |v: &[(f64, f64)]| -> f64 {
+        (0..v.len())
+            .map(|k| {
+                let (p, q) = (v[k], v[(k + 1) % v.len()]);
+                (q.0 - p.0).hypot(q.1 - p.1)
+            })
+            .sum()
+    };
+    let polyline = closed(&pts);
+    // Convex hull (monotone chain) perimeter.
+    let mut s = pts.clone();
+    s.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)));
+    let cross = |o: (f64, f64), p: (f64, f64), q: (f64, f64)| {
+        (p.0 - o.0) * (q.1 - o.1) - (p.1 - o.1) * (q.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
+            Box::new(s.iter())
+        } else {
+            Box::new(s.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    let perimeter = closed(&hull);
+    perimeter > 0.0 && polyline <= 1.5 * perimeter
+}
+
+/// Classifies section points, with the largest Lyapunov exponent when known. Without an
+/// exponent, the section's structure decides between quasi-periodic (points on one closed
+/// curve, [`section_is_closed_curve`] on the first two components) and non-periodic.
 pub fn classify(
     points: &[Vec<f64>],
     components: &[usize],
@@ -144,6 +204,11 @@ pub fn classify(
     match mle {
         Some(l) if l > settings.chaos_threshold => ResponseClass::Chaotic,
         Some(l) if l.abs() <= settings.chaos_threshold => ResponseClass::QuasiPeriodic,
+        None if components.len() >= 2
+            && section_is_closed_curve(points, (components[0], components[1])) =>
+        {
+            ResponseClass::QuasiPeriodic
+        }
         _ => ResponseClass::NonPeriodic,
     }
 }
@@ -214,6 +279,41 @@ mod tests {
         assert_eq!(
             classify(&h, &[0, 1], Some(0.419), &s),
             ResponseClass::Chaotic
+        );
+    }
+
+    /// Section structure: points of an irrational rotation on an ellipse lie on one closed
+    /// curve (→ quasi-periodic without an exponent); points scattered uniformly over a disc
+    /// do not (→ non-periodic).
+    #[test]
+    fn closed_curve_structure() {
+        let s = ClassifySettings::default();
+        let w = std::f64::consts::TAU * (5f64.sqrt() - 1.0) / 2.0;
+        let ellipse: Vec<Vec<f64>> = (0..100)
+            .map(|k| vec![2.0 * (k as f64 * w).cos(), 0.5 * (k as f64 * w).sin()])
+            .collect();
+        assert!(section_is_closed_curve(&ellipse, (0, 1)));
+        assert_eq!(
+            classify(&ellipse, &[0, 1], None, &s),
+            ResponseClass::QuasiPeriodic
+        );
+        let mut seed = 7u64;
+        let mut r = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let disc: Vec<Vec<f64>> = (0..100)
+            .map(|_| {
+                let (a, t) = (r().sqrt(), r() * std::f64::consts::TAU);
+                vec![a * t.cos(), a * t.sin()]
+            })
+            .collect();
+        assert!(!section_is_closed_curve(&disc, (0, 1)));
+        assert_eq!(
+            classify(&disc, &[0, 1], None, &s),
+            ResponseClass::NonPeriodic
         );
     }
 
