@@ -61,6 +61,15 @@ pub struct DataOpts {
     pub delay: Option<usize>,
 }
 
+/// Largest-exponent estimators for measured series.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DataMethod {
+    /// Rosenstein et al. (1993).
+    Rosenstein,
+    /// Kantz (1994).
+    Kantz,
+}
+
 /// Continuation choices on the command line.
 #[derive(ValueEnum, Debug, Clone, Copy)]
 pub enum ContinuationArg {
@@ -132,6 +141,9 @@ enum Command {
         /// Sample interval of the --data series (exponent per unit time; default: per sample).
         #[arg(long)]
         sample_interval: Option<f64>,
+        /// Estimator for --data: Rosenstein (nearest neighbour) or Kantz (neighbours in a radius).
+        #[arg(long, value_enum, default_value = "rosenstein")]
+        method: DataMethod,
     },
     /// Correlation dimension D₂ (Grassberger–Procaccia) of a series, or of x_b, x_g, x_r of
     /// a simulated model.
@@ -203,13 +215,21 @@ fn main() -> ExitCode {
             separation,
             data,
             sample_interval,
+            method,
         } => {
             let d = series::DataArgs {
                 data: data.data.as_ref(),
                 column: data.column.as_deref(),
             };
             if data.data.is_some() {
-                series::lyapunov_data(&study, &d, data.embedding, data.delay, sample_interval)
+                series::lyapunov_data(
+                    &study,
+                    &d,
+                    data.embedding,
+                    data.delay,
+                    sample_interval,
+                    method,
+                )
             } else {
                 commands::lyapunov(&study, spectrum, separation)
             }

@@ -11,7 +11,9 @@ use gearwhirl::analysis::timeseries::dimension::{correlation_dimension, ScalingR
 use gearwhirl::analysis::timeseries::embedding::{
     false_nearest_neighbours, smith_criterion, FnnConfig,
 };
-use gearwhirl::analysis::timeseries::lyapunov_data::{rosenstein, RosensteinConfig};
+use gearwhirl::analysis::timeseries::lyapunov_data::{
+    kantz, rosenstein, KantzConfig, RosensteinConfig,
+};
 use gearwhirl::analysis::timeseries::{TheilerWindow, TimeSeriesError};
 use gearwhirl::io::read_series;
 use serde_json::{json, Value};
@@ -232,6 +234,7 @@ pub fn lyapunov_data(
     embedding: Option<usize>,
     delay: Option<usize>,
     sample_interval: Option<f64>,
+    method: crate::DataMethod,
 ) -> Result<ExitCode, Failure> {
     let (name, x, dt, unit) = series_of(args, d, sample_interval)?.remove(0);
     let tau = match delay {
@@ -239,9 +242,22 @@ pub fn lyapunov_data(
         None => default_delay(&name, &x)?,
     };
     let m = embedding.unwrap_or(4).max(1);
-    let mut cfg = RosensteinConfig::new(m, tau, (x.len() / 20).clamp(10, 500));
-    cfg.sample_interval = dt;
-    let r = rosenstein(&x, &cfg).map_err(|e| ts_err(&name, e))?;
+    let steps = (x.len() / 20).clamp(10, 500);
+    let (r, method_name) = if method == crate::DataMethod::Kantz {
+        let mut cfg = KantzConfig::new(m, tau, steps);
+        cfg.sample_interval = dt;
+        (
+            kantz(&x, &cfg).map_err(|e| ts_err(&name, e))?,
+            "Kantz (1994), neighbours within a radius",
+        )
+    } else {
+        let mut cfg = RosensteinConfig::new(m, tau, steps);
+        cfg.sample_interval = dt;
+        (
+            rosenstein(&x, &cfg).map_err(|e| ts_err(&name, e))?,
+            "Rosenstein (1993), k-d tree nearest neighbours",
+        )
+    };
     let warnings: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
     for w in &warnings {
         eprintln!("warning ({name}): {w}");
@@ -251,7 +267,7 @@ pub fn lyapunov_data(
         "mle": r.lambda_per_time,
         "unit": format!("per {unit}"),
         "mle_per_sample": r.lambda_per_sample,
-        "method": "Rosenstein (1993), k-d tree nearest neighbours",
+        "method": method_name,
         "fit_range": [r.fit_range.0, r.fit_range.1],
         "embedding": m,
         "delay": tau,

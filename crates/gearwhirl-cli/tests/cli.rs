@@ -473,6 +473,29 @@ fn time_series_commands_on_henon_data() {
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["mle"].as_f64().unwrap() > 0.2, "{}", v["mle"]);
     assert_eq!(v["unit"], "per sample");
+    let o = run(&[
+        "lyapunov",
+        "--data",
+        c,
+        "--column",
+        "x",
+        "--embedding",
+        "2",
+        "--delay",
+        "1",
+        "--method",
+        "kantz",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["mle"].as_f64().unwrap() > 0.2, "Kantz {}", v["mle"]);
+    assert!(v["method"].as_str().unwrap().starts_with("Kantz"));
 
     let o = run(&["dimension", "--data", c, "--column", "nope", "--json"]);
     assert_eq!(o.status.code(), Some(2));
