@@ -197,50 +197,40 @@ pub fn bifurcation(
     study: &Study,
 ) -> Result<Vec<PathBuf>, Failure> {
     let xlabel = param.label();
-    let mut fig = if d.continuation == Continuation::Both {
-        let panels: Vec<(String, Vec<ClassedPoint>)> = signals
-            .iter()
-            .map(|&i| {
-                let pts = d
-                    .points
-                    .iter()
-                    .filter(|p| p.status.is_ok())
-                    .flat_map(|p| {
-                        let class = if p.branch == Branch::Backward { 1 } else { 0 };
-                        p.section.iter().map(move |s| (p.value, s[i], class))
-                    })
-                    .collect();
-                (label(names, i), pts)
-            })
-            .collect();
-        let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
-            .iter()
-            .map(|(l, p)| (l.as_str(), p.clone()))
-            .collect();
-        bifurcation_figure_classified(&xlabel, &refs, &["forward sweep", "backward sweep"])
-    } else {
-        // Points coloured by the response class of their parameter value.
-        let panels: Vec<(String, Vec<ClassedPoint>)> = signals
-            .iter()
-            .map(|&i| {
-                let pts = d
-                    .points
-                    .iter()
-                    .filter(|p| p.status.is_ok())
-                    .flat_map(|p| {
-                        let class = classes(p);
-                        p.section.iter().map(move |s| (p.value, s[i], class))
-                    })
-                    .collect();
-                (label(names, i), pts)
-            })
-            .collect();
-        let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
-            .iter()
-            .map(|(l, p)| (l.as_str(), p.clone()))
-            .collect();
-        bifurcation_figure_classified(&xlabel, &refs, &ResponseClass::COLOUR_NAMES)
+    // Two continuation branches are coloured by branch; otherwise by the response class.
+    let both = d.continuation == Continuation::Both;
+    let colour = |p: &gearwhirl::analysis::bifurcation::SweepPoint| -> u8 {
+        if both {
+            u8::from(p.branch == Branch::Backward)
+        } else {
+            classes(p)
+        }
     };
+    let panels: Vec<(String, Vec<ClassedPoint>)> = signals
+        .iter()
+        .map(|&i| {
+            let pts = d
+                .points
+                .iter()
+                .filter(|p| p.status.is_ok())
+                .flat_map(|p| {
+                    let class = colour(p);
+                    p.section.iter().map(move |s| (p.value, s[i], class))
+                })
+                .collect();
+            (label(names, i), pts)
+        })
+        .collect();
+    let refs: Vec<(&str, Vec<ClassedPoint>)> = panels
+        .iter()
+        .map(|(l, p)| (l.as_str(), p.clone()))
+        .collect();
+    let legend: &[&str] = if both {
+        &["forward sweep", "backward sweep"]
+    } else {
+        &ResponseClass::COLOUR_NAMES
+    };
+    let mut fig = bifurcation_figure_classified(&xlabel, &refs, legend);
     let failed = d.failures();
     fig.title = Some(format!(
         "Bifurcation diagram (stroboscopic section) over {}{}",
