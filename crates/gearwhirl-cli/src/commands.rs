@@ -319,9 +319,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study.at(param, v).map_err(|e| e.to_string())?;
-        let m: M = s.build().map_err(|e| e.to_string())?;
-        let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
-        Ok((m, x0))
+        model_and_start::<M, N>(&s)
     };
     let opts = SweepOptions {
         continuation,
@@ -404,9 +402,7 @@ fn map_grid<M: RotorModel<N>, const N: usize>(
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study_at_cell(study, x, y, v as usize)?;
-        let m: M = s.build().map_err(|e| e.to_string())?;
-        let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
-        Ok((m, x0))
+        model_and_start::<M, N>(&s)
     };
     let opts = SweepOptions {
         continuation: Continuation::None,
@@ -487,6 +483,13 @@ pub fn map(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
         ));
     }
     with_model!(study, run_with(args, &study, &text, resume, true))
+}
+
+/// The model of a (validated) study and its initial state, as a sweep's `build` wants them.
+fn model_and_start<M: RotorModel<N>, const N: usize>(s: &Study) -> Result<(M, [f64; N]), String> {
+    let m: M = s.build().map_err(|e| e.to_string())?;
+    let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
+    Ok((m, x0))
 }
 
 /// Validates every sweep value up front so that bad input produces no output at all.
@@ -933,7 +936,7 @@ fn orbits<M: RotorModel<N>, const N: usize>(
 ) -> Result<Value, Failure> {
     use rayon::prelude::*;
     let bar = progress::bar(values.len() as u64, "orbits");
-    let runs: Vec<Result<(Study, Response<N>), Failure>> = values
+    let runs: Vec<Result<(Study, M, Response<N>), Failure>> = values
         .par_iter()
         .map(|&v| {
             let s = study.at(param, v)?;
@@ -942,15 +945,14 @@ fn orbits<M: RotorModel<N>, const N: usize>(
             settings.record_series = true;
             let r = run_response(&m, s.initial_state_of(&m)?, &settings);
             bar.inc(1);
-            Ok((s, r))
+            Ok((s, m, r))
         })
         .collect();
     bar.finish_and_clear();
     let mut cases = Vec::new();
     let mut summaries = Vec::new();
     for (v, run) in values.iter().zip(runs) {
-        let (s, r) = run?;
-        let model: M = s.build()?;
+        let (s, model, r) = run?;
         let mut summary = response_summary(&model, &r, s.tolerance);
         summary["value"] = json!(v);
         summaries.push(summary);

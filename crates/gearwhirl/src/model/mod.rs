@@ -18,7 +18,7 @@ use water_gear_rotor::{Groups, Options, Parameters, WaterGearRotor};
 use water_gear_rotor_extended::{ExtendedVariants, WaterGearRotorExtended};
 
 /// The common face of the seed-000 models, for generic drivers (CLI, sweeps).
-pub trait RotorModel<const N: usize>: DynamicalSystem<N> + Sync + Sized {
+pub trait RotorModel<const N: usize>: DynamicalSystem<N> + Send + Sync + Sized {
     /// Names of the `N` states (data-file column names).
     fn state_names() -> &'static [&'static str; N];
     /// Builds the model at speed ratio `s`.
