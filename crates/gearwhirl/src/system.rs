@@ -94,6 +94,16 @@ pub trait DynamicalSystem<const N: usize> {
         Ok(())
     }
 
+    /// Which states evolve: `false` marks a state the model holds fixed (its derivative is
+    /// identically zero and it enters no other equation as a variable), such as the torsion of
+    /// a frozen-torsion variant or the states of an inactive structural variant. Analyses that
+    /// perturb the state (Lyapunov exponents) perturb and measure only the evolving states: a
+    /// separation along a held state would never shrink and would pin the largest exponent at
+    /// zero. Default: every state evolves.
+    fn evolving_states(&self) -> [bool; N] {
+        [true; N]
+    }
+
     /// The Jacobian `∂f/∂x` at `(t, x)` written into `jac` (row `i` = `∂f_i/∂x`), when the
     /// system provides one analytically. Returns `false` when it does not.
     fn jacobian(&self, _t: f64, _x: &[f64; N], _jac: &mut [[f64; N]; N]) -> bool {

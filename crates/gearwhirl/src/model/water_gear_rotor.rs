@@ -810,6 +810,17 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
         Some(film)
     }
 
+    /// With frozen torsion (V1), q and q′ are held (q ≡ q₀ is a constant of the model, not
+    /// read from the state).
+    fn evolving_states(&self) -> [bool; STATES] {
+        let mut m = [true; STATES];
+        if self.options.torsion == Torsion::Frozen {
+            m[index::Q] = false;
+            m[index::Q + VELOCITY_OFFSET] = false;
+        }
+        m
+    }
+
     fn check_state(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
         for (index, v) in z.iter().enumerate() {
             if !v.is_finite() {

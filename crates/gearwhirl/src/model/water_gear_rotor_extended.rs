@@ -568,6 +568,32 @@ impl DynamicalSystem<EXTENDED_STATES> for WaterGearRotorExtended {
         Some(rate)
     }
 
+    /// Held states: station 2 without V3, the pinion without V2, q and q′ with frozen torsion
+    /// (V1). Their derivatives are zero and the right-hand side reads none of them.
+    fn evolving_states(&self) -> [bool; EXTENDED_STATES] {
+        use ext_index::*;
+        const V: usize = EXT_VELOCITY_OFFSET;
+        let mut m = [true; EXTENDED_STATES];
+        let mut hold = |i: usize| {
+            m[i] = false;
+            m[i + V] = false;
+        };
+        if !self.variants.two_stations {
+            for i in [X_B2, Y_B2, X_J2, Y_J2] {
+                hold(i);
+            }
+        }
+        if !self.variants.separate_pinion {
+            for i in [X_P, Y_P] {
+                hold(i);
+            }
+        }
+        if self.base.options().torsion == Torsion::Frozen {
+            hold(Q);
+        }
+        m
+    }
+
     /// Non-finite components, then film rupture at film 1 and (with V3) film 2.
     fn check_state(&self, z: &[f64; EXTENDED_STATES]) -> Result<(), StateFault> {
         use ext_index::*;

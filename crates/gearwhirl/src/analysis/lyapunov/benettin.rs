@@ -93,15 +93,26 @@ fn status_error<const N: usize>(status: RunStatus, t: f64) -> LyapunovError {
     }
 }
 
-/// Euclidean distance of the two halves.
+/// Euclidean distance of the two halves over the evolving states (`mask[i]`).
 #[inline]
-fn distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+fn distance<const N: usize>(a: &[f64; N], b: &[f64; N], mask: &[bool; N]) -> f64 {
     let mut s = 0.0;
     for i in 0..N {
-        let d = b[i] - a[i];
-        s += d * d;
+        if mask[i] {
+            let d = b[i] - a[i];
+            s += d * d;
+        }
     }
     s.sqrt()
+}
+
+/// The evolving states of `sys` and their number; an error when none evolves.
+fn evolving<const N: usize>(mask: [bool; N]) -> Result<([bool; N], usize), LyapunovError> {
+    let n = mask.iter().filter(|&&m| m).count();
+    if n == 0 {
+        return Err(LyapunovError::NoEvolvingState);
+    }
+    Ok((mask, n))
 }
 
 fn mode_words(mode: &Rk4Mode) -> String {
@@ -161,8 +172,10 @@ impl Accumulator {
 
 /// Largest Lyapunov exponent of a flow by two-trajectory renormalisation.
 ///
-/// The reference starts at `x0` (time `t0`), the perturbed trajectory at
-/// `x0 + d₀·(1, …, 1)/√N`. Both are advanced together by
+/// The reference starts at `x0` (time `t0`), the perturbed trajectory at `x0 + d₀·e/√n`, with
+/// `e` the indicator of the `n` evolving states ([`DynamicalSystem::evolving_states`]); the
+/// separation is measured and renormalised over those states only (held states stay equal in
+/// both trajectories). Both are advanced together by
 /// [`integrate_grid`] with `integrator` (plain or sub-stepped RK4; the sub-step count and
 /// the step-doubling decisions are shared because the two trajectories are one stacked state
 /// of dimension `M = 2N`), one call per renormalisation interval of
@@ -214,12 +227,15 @@ where
     require_finite_state("initial", t0, &x0)?;
 
     let pair = Pair::<S, N> { sys };
+    // Only the evolving states are offset and measured: a separation along a held state
+    // never shrinks and would pin the exponent of a contracting response at zero.
+    let (mask, active) = evolving(sys.evolving_states())?;
     let d0 = settings.initial_separation;
-    let offset = d0 / (N as f64).sqrt();
+    let offset = d0 / (active as f64).sqrt();
     let mut z = [0.0; M];
     for i in 0..N {
         z[i] = x0[i];
-        z[N + i] = x0[i] + offset;
+        z[N + i] = if mask[i] { x0[i] + offset } else { x0[i] };
     }
     let h = integrator.step;
     let k = settings.renormalisation_interval as u64;
@@ -252,7 +268,7 @@ where
         z = r.x;
         let t_end = t0 + ((n + 1) * k) as f64 * h;
         let (a, b) = halves_mut::<N, M>(&mut z);
-        let d = distance(a, b);
+        let d = distance(a, b, &mask);
         if !(d.is_finite() && d > 0.0) {
             return Err(LyapunovError::SeparationLost {
                 t: t_end,
@@ -264,7 +280,9 @@ where
         }
         let scale = d0 / d;
         for i in 0..N {
-            b[i] = a[i] + (b[i] - a[i]) * scale;
+            if mask[i] {
+                b[i] = a[i] + (b[i] - a[i]) * scale;
+            }
         }
     }
     let mle = acc.estimate();
@@ -304,6 +322,7 @@ where
 {
     settings.validate()?;
     require_finite_state("initial", 0.0, &x0)?;
+    let mask = [true; N];
     let d0 = settings.initial_separation;
     let offset = d0 / (N as f64).sqrt();
     let mut a = x0;
@@ -323,7 +342,7 @@ where
         let t_end = ((n + 1) * k) as f64;
         require_finite_state("reference", t_end, &a)?;
         require_finite_state("perturbed", t_end, &b)?;
-        let d = distance(&a, &b);
+        let d = distance(&a, &b, &mask);
         if !(d.is_finite() && d > 0.0) {
             return Err(LyapunovError::SeparationLost {
                 t: t_end,

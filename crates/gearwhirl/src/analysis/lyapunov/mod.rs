@@ -55,9 +55,12 @@
 //! measurement starts on the attractor with the separation (or the tangent frame) already
 //! aligned with the most unstable directions.
 //!
-//! Caveat: a state component with no dynamics (for example `q` of the rotor model with frozen
-//! torsion, whose right-hand side ignores it) is a neutral direction: it contributes a zero
-//! exponent, and the two-trajectory estimate of a contracting system then tends to 0.
+//! **Held states.** A state component with no dynamics (`q` of the rotor model with frozen
+//! torsion, the unused pinion or station states of the extended model) would be a neutral
+//! direction: a separation along it never shrinks, so the two-trajectory estimate of a
+//! contracting response would tend to 0. Systems mark such states in
+//! [`DynamicalSystem::evolving_states`](crate::system::DynamicalSystem::evolving_states), and
+//! the two-trajectory method perturbs, measures and renormalises only the evolving states.
 //!
 //! ```
 //! use gearwhirl::analysis::lyapunov::{spectrum_map, JacobianSource, QrSettings};
@@ -423,6 +426,10 @@ pub enum LyapunovError {
         /// The separation seen.
         separation: f64,
     },
+    /// The system holds every state fixed ([`crate::system::DynamicalSystem::evolving_states`]
+    /// is all `false`): there is nothing to perturb.
+    #[error("the system has no evolving state to perturb")]
+    NoEvolvingState,
     /// A tangent vector collapsed or overflowed before re-orthonormalisation.
     #[error("tangent vector {column} has norm {norm:e} at t = {t}: shorten `reorthonormalisation_interval`")]
     TangentDegenerate {
