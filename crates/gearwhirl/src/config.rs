@@ -167,7 +167,7 @@ pub struct RawModel {
     pub torsion: TorsionName,
     /// Mesh line of action.
     pub line_of_action: LineOfActionName,
-    /// Pressure angle for `line_of_action = "pressure-angle"` [deg].
+    /// Pressure angle for `line_of_action = "pressure-angle"` \[deg\].
     pub pressure_angle_deg: f64,
     /// Mesh-stiffness form.
     pub mesh_stiffness: MeshStiffnessName,

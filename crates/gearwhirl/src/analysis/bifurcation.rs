@@ -123,7 +123,7 @@ pub struct SweepPoint {
     pub max_error_estimate: f64,
     /// Largest number of RK4 sub-steps per output step.
     pub max_substeps: u32,
-    /// Wall time of the point [s] (not part of the comparison of results).
+    /// Wall time of the point \[s\] (not part of the comparison of results).
     pub wall_seconds: f64,
     /// Fingerprint of the study that produced the point: a resumed sweep reuses a saved point
     /// only when it matches (so a changed study never picks up stale results).

@@ -65,7 +65,7 @@ pub struct Response<const N: usize> {
     pub section: Stroboscopic<N>,
     /// The recorded time series (all states), when asked for.
     pub series: Option<Recorder>,
-    /// Wall time of the integration [s].
+    /// Wall time of the integration \[s\].
     pub wall_seconds: f64,
 }
 

@@ -59,11 +59,11 @@ pub const STATE_NAMES: [&str; STATES] = [
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Parameters {
-    /// Rotor disc + pinion mass m_r [kg].
+    /// Rotor disc + pinion mass m_r \[kg\].
     pub rotor_mass_kg: f64,
-    /// Journal mass m_j (rotor mass lumped at the bearing station) [kg].
+    /// Journal mass m_j (rotor mass lumped at the bearing station) \[kg\].
     pub journal_mass_kg: f64,
-    /// Bearing housing mass m_b [kg].
+    /// Bearing housing mass m_b \[kg\].
     pub housing_mass_kg: f64,
     /// Total lateral shaft stiffness k between disc and journals [N/m] (each journal sees k/2).
     pub shaft_stiffness_n_per_m: f64,
@@ -79,15 +79,15 @@ pub struct Parameters {
     pub housing_damping_ns_per_m: f64,
     /// Quadratic suspension damping c_q for variant V4, force c_q·Ẋ|Ẋ| [N·s²/m²] (0 = off).
     pub housing_quadratic_damping_ns2_per_m2: f64,
-    /// Large-gear mass m_g [kg].
+    /// Large-gear mass m_g \[kg\].
     pub gear_mass_kg: f64,
     /// Large-gear support stiffness k_g [N/m].
     pub gear_support_stiffness_n_per_m: f64,
     /// Large-gear support damping c_g [N·s/m].
     pub gear_support_damping_ns_per_m: f64,
-    /// Pinion base radius r_p [m].
+    /// Pinion base radius r_p \[m\].
     pub pinion_radius_m: f64,
-    /// Gear base radius r_g [m].
+    /// Gear base radius r_g \[m\].
     pub gear_radius_m: f64,
     /// Pinion polar moment of inertia I_p [kg·m²].
     pub pinion_inertia_kg_m2: f64,
@@ -102,19 +102,19 @@ pub struct Parameters {
     pub pinion_teeth: f64,
     /// Mesh damping ratio ζ_m, c_m = 2 ζ_m √(k_m0 m_e) [-].
     pub mesh_damping_ratio: f64,
-    /// Half backlash b (total 2b) [m].
+    /// Half backlash b (total 2b) \[m\].
     pub half_backlash_m: f64,
-    /// Static transmission error amplitude e_a [m].
+    /// Static transmission error amplitude e_a \[m\].
     pub transmission_error_m: f64,
-    /// Static mesh preload F_0 (= T_p/r_p at steady load) [N].
+    /// Static mesh preload F_0 (= T_p/r_p at steady load) \[N\].
     pub preload_n: f64,
-    /// Mass unbalance eccentricity ρ_u of the rotor disc [m].
+    /// Mass unbalance eccentricity ρ_u of the rotor disc \[m\].
     pub unbalance_m: f64,
-    /// Bearing radius R [m].
+    /// Bearing radius R \[m\].
     pub bearing_radius_m: f64,
-    /// Bearing length L [m].
+    /// Bearing length L \[m\].
     pub bearing_length_m: f64,
-    /// Radial clearance C [m].
+    /// Radial clearance C \[m\].
     pub radial_clearance_m: f64,
     /// Water dynamic viscosity μ [Pa·s].
     pub viscosity_pa_s: f64,
@@ -122,13 +122,13 @@ pub struct Parameters {
     pub density_kg_per_m3: f64,
     /// Gravitational acceleration g [m/s²].
     pub gravity_m_per_s2: f64,
-    /// Variant V2: mass of the separate pinion body m_p [kg].
+    /// Variant V2: mass of the separate pinion body m_p \[kg\].
     pub pinion_mass_kg: f64,
     /// Variant V2: lateral stiffness of the joint between rotor disc and pinion k_p [N/m].
     pub pinion_joint_stiffness_n_per_m: f64,
     /// Variant V2: damping of the disc–pinion joint c_p [N·s/m].
     pub pinion_joint_damping_ns_per_m: f64,
-    /// Variant V3: mass of the second bearing housing [kg].
+    /// Variant V3: mass of the second bearing housing \[kg\].
     pub housing2_mass_kg: f64,
     /// Variant V3: linear suspension stiffness of the second housing [N/m].
     pub suspension2_stiffness_n_per_m: f64,
@@ -139,7 +139,7 @@ pub struct Parameters {
 }
 
 impl Default for Parameters {
-    /// The recommended default set of spec §11 ([REC]).
+    /// The recommended default set of spec §11 (\[REC\]).
     fn default() -> Self {
         Parameters {
             rotor_mass_kg: 32.1,
@@ -276,7 +276,7 @@ impl Parameters {
         Ok(())
     }
 
-    /// Effective torsional mesh mass m_e = 1/(r_p²/I_p + r_g²/I_g) [kg].
+    /// Effective torsional mesh mass m_e = 1/(r_p²/I_p + r_g²/I_g) \[kg\].
     pub fn equivalent_mesh_mass_kg(&self) -> f64 {
         1.0 / (self.pinion_radius_m.powi(2) / self.pinion_inertia_kg_m2
             + self.gear_radius_m.powi(2) / self.gear_inertia_kg_m2)
@@ -330,7 +330,7 @@ pub enum MeshStiffness {
     Sinusoidal,
     /// Rectangular single/double-tooth wave with contact ratio ε_α ∈ (1, 2) and d = ε_α − 1:
     /// k_m0[1 + 2ε_m(1 − d)] while frac(z_p τ/2π) < d (two pairs in contact), else
-    /// k_m0(1 − 2ε_m d) [REC]: mean k_m0 and peak-to-peak 2ε_m k_m0, as the sinusoid.
+    /// k_m0(1 − 2ε_m d) \[REC\]: mean k_m0 and peak-to-peak 2ε_m k_m0, as the sinusoid.
     Rectangular {
         /// Contact ratio ε_α.
         contact_ratio: f64,
@@ -340,13 +340,13 @@ pub enum MeshStiffness {
 /// How the speed ratio s is defined: ω = s·ω_n (spec §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NaturalFrequency {
-    /// ω_n = √(k/m_r) (default, [MEM]).
+    /// ω_n = √(k/m_r) (default, \[MEM\]).
     Shaft,
     /// ω_n = √(k_s1/m_b) (variant).
     Suspension,
 }
 
-/// Modelling options; every [REC] choice of the spec is one of these.
+/// Modelling options; every \[REC\] choice of the spec is one of these.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// Film force law (default: Capone short bearing).
@@ -486,7 +486,7 @@ pub struct Groups {
 }
 
 impl Groups {
-    /// Computes every group from dimensional parameters at speed ratio `s` (spec §4, [REC]:
+    /// Computes every group from dimensional parameters at speed ratio `s` (spec §4, \[REC\]:
     /// recomputed at each s).
     pub fn new(p: &Parameters, o: &Options, s: f64) -> Groups {
         let k = p.shaft_stiffness_n_per_m;

@@ -24,7 +24,7 @@
 //! stations and identical station states, the right-hand side performs the base model's
 //! arithmetic operation for operation, so a run reproduces the base model bit for bit.
 //!
-//! # Dimensional equations [REC]
+//! # Dimensional equations \[REC\]
 //!
 //! Station i = 1, 2 (station 2 only with V3). F_i = (F_xi, F_yi) is the film force on journal
 //! i, F_i = F_B·T·f(x_ji − x_bi, y_ji − y_bi, x_ji′ − x_bi′, y_ji′ − y_bi′) with
@@ -552,7 +552,7 @@ impl DynamicalSystem<EXTENDED_STATES> for WaterGearRotorExtended {
     /// film 2; and, with V2, the pinion's rate `D/2 + √(D²/4 + K)` with
     /// `K = [κ_p(1+α_p) + κ_m(1+ε_m)(1 + α_p/α_g + α_p/α_e)]/(α_p s²)` (the joint's natural
     /// frequency squared, plus the mesh at peak stiffness) and
-    /// `D = [2ξ_p(1+α_p) + 2ξ_m(1 + α_p/α_g + α_p/α_e)]/(α_p s)` [REC].
+    /// `D = [2ξ_p(1+α_p) + 2ξ_m(1 + α_p/α_g + α_p/α_e)]/(α_p s)` \[REC\].
     fn stiffness_rate(&self, z: &[f64; EXTENDED_STATES]) -> Option<f64> {
         use ext_index::*;
         let mut rate = self.station1.film_rate(z[X_J] - z[X_B], z[Y_J] - z[Y_B]);
