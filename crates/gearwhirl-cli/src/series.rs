@@ -316,7 +316,7 @@ pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize>(
     };
     let bs = mle_settings(study);
     let system = model
-        .largest_lyapunov(0.0, r.report.x, &cfg, &bs)
+        .largest_lyapunov(r.report.t, r.report.x, &cfg, &bs)
         .map_err(|e| Failure::Compute(format!("{name}: Lyapunov exponent: {e}")))?;
     let mut per_signal = Vec::new();
     let mut dim_curves = Vec::new();

@@ -294,14 +294,16 @@ where
             let r = run_response(&sys, x0, settings);
             let ok = r.report.status.is_ok();
             let reliable = !r.report.unreliable(reliability_tolerance);
-            // The end of the run is on the attractor at τ = 2πn: start the exponent there.
+            // The end of the run is on the attractor: continue from its state *and its time*
+            // (with a non-integer tooth count the mesh forcing is not 2π-periodic, so
+            // restarting the clock at 0 would jump the mesh phase off the attractor).
             let mle = match (ok, mle) {
                 (true, Some(bs)) => {
                     let cfg = Rk4Config {
                         step: settings.step(),
                         mode: settings.mode,
                     };
-                    sys.largest_lyapunov(0.0, r.report.x, &cfg, bs)
+                    sys.largest_lyapunov(r.report.t, r.report.x, &cfg, bs)
                         .ok()
                         .map(|e| e.mle)
                 }

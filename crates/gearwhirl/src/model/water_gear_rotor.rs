@@ -289,6 +289,28 @@ impl Parameters {
     }
 }
 
+/// The rectangular stiffness wave's low (single-pair) level k_m0[1 − 2ε_m(ε_α − 1)] must stay
+/// positive: ε_m < 1/(2(ε_α − 1)). (The sinusoid's 1 − ε_m > 0 is the `[0, 1)` range of
+/// `mesh_stiffness_variation` itself.)
+fn check_mesh_levels(p: &Parameters, o: &Options) -> Result<(), InputError> {
+    if let MeshStiffness::Rectangular { contact_ratio } = o.mesh_stiffness {
+        let em = p.mesh_stiffness_variation;
+        let limit = 1.0 / (2.0 * (contact_ratio - 1.0));
+        if 1.0 - 2.0 * em * (contact_ratio - 1.0) <= 0.0 {
+            return Err(InputError::range(
+                "parameters.mesh_stiffness_variation",
+                em,
+                format!(
+                    "[0, {limit:.6}) with model.mesh_stiffness = \"rectangular\" and \
+                     model.contact_ratio = {contact_ratio} (the single-pair stiffness \
+                     k_m0[1 − 2ε_m(ε_α − 1)] must stay positive)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Which torsional model the mesh uses (spec §2 variants).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Torsion {
@@ -608,6 +630,7 @@ impl WaterGearRotor {
         p.validate("parameters.")?;
         o.validate("model.")?;
         require_positive("speed_ratio", s)?;
+        check_mesh_levels(p, o)?;
         let g = Groups::new(p, o, s);
         // Stiffness terms scale with k/(m_r ω²) = stiffness_scale/s²; gravity with G/s².
         let s2 = s * s / g.stiffness_scale;
@@ -1169,5 +1192,30 @@ mod tests {
             / n as f64;
         // Midpoint sampling places the jump to within one sample: error ≤ 2ε_m/n = 4e-6.
         assert!((mean - 1.0).abs() < 4e-6, "mean {mean}");
+    }
+
+    /// The rectangular wave's low level 1 − 2ε_m(ε_α − 1) must stay positive: with ε_α = 1.9
+    /// the limit is ε_m < 1/1.8 = 0.5556, so ε_m = 0.6 (low level −0.08, a negative stiffness)
+    /// is rejected naming `parameters.mesh_stiffness_variation`, ε_m = 0.55 (low level 0.01)
+    /// is accepted, and the sinusoid accepts ε_m = 0.6 (its low level is 1 − ε_m = 0.4).
+    #[test]
+    fn rectangular_mesh_stiffness_low_level_must_stay_positive() {
+        let rect = Options {
+            mesh_stiffness: MeshStiffness::Rectangular { contact_ratio: 1.9 },
+            ..Options::default()
+        };
+        let with = |em: f64| Parameters {
+            mesh_stiffness_variation: em,
+            ..Parameters::default()
+        };
+        let e = WaterGearRotor::new(&with(0.6), &rect, 1.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("parameters.mesh_stiffness_variation"), "{e}");
+        assert!(e.contains("0.555556"), "{e}");
+        let m = WaterGearRotor::new(&with(0.55), &rect, 1.0).unwrap();
+        let low = m.inputs(0.95 * TAU / 20.0).mesh_factor;
+        assert!((low - 0.01).abs() < 1e-12, "low level {low}");
+        assert!(WaterGearRotor::new(&with(0.6), &Options::default(), 1.0).is_ok());
     }
 }

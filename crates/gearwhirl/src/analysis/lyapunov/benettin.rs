@@ -2,8 +2,9 @@
 //! Phys. Rev. A 14 (1976) 2338; Benettin et al., Meccanica 15 (1980) 9).
 
 use super::{
-    require_finite_state, BenettinSettings, IntegratorDiagnostics, LyapunovError, LyapunovEstimate,
-    NONSMOOTH_TWO_TRAJECTORY, NONSMOOTH_TWO_TRAJECTORY_MAP, PER_ITERATION, PER_REVOLUTION,
+    require_finite_state, BenettinSettings, EarlyStop, IntegratorDiagnostics, LyapunovError,
+    LyapunovEstimate, NONSMOOTH_TWO_TRAJECTORY, NONSMOOTH_TWO_TRAJECTORY_MAP, PER_ITERATION,
+    PER_REVOLUTION,
 };
 use crate::integrate::observers::{DivergenceGuard, ModelGuard};
 use crate::integrate::rk4::{integrate_grid, Rk4Config, Rk4Mode};
@@ -133,33 +134,55 @@ fn mode_words(mode: &Rk4Mode) -> String {
     }
 }
 
-/// Accumulates `ln(d/d₀)` and the convergence record over the measured intervals.
+/// Accumulates `ln(d/d₀)`, the convergence record and the block sums of the convergence
+/// spread over the measured intervals.
 struct Accumulator {
     sum_log: f64,
+    /// Intervals measured so far.
     measured: u64,
+    /// Intervals asked for (the last one is always recorded).
+    requested: u64,
     record_every: u64,
     /// Time (or iterations) per interval.
     interval_time: f64,
     convergence: Vec<(f64, f64)>,
+    block_intervals: u64,
+    block_sum: f64,
+    /// Exponent of each complete block (capacity reserved up front: no allocation later).
+    block_means: Vec<f64>,
 }
 
 impl Accumulator {
     fn new(settings: &BenettinSettings, interval_time: f64) -> Self {
         let cap = (settings.measured_intervals / settings.record_every + 1).min(1 << 20) as usize;
+        let blocks = (settings.measured_intervals / settings.block_intervals + 1).min(1 << 20);
         Accumulator {
             sum_log: 0.0,
-            measured: settings.measured_intervals,
+            measured: 0,
+            requested: settings.measured_intervals,
             record_every: settings.record_every,
             interval_time,
             convergence: Vec::with_capacity(cap),
+            block_intervals: settings.block_intervals,
+            block_sum: 0.0,
+            block_means: Vec::with_capacity(blocks as usize),
         }
     }
 
-    /// Adds the `m`-th measured interval (1-based) with growth factor `d/d₀`.
+    /// Adds the next measured interval with growth factor `d/d₀`.
     #[inline]
-    fn add(&mut self, m: u64, growth: f64) {
-        self.sum_log += growth.ln();
-        if m % self.record_every == 0 || m == self.measured {
+    fn add(&mut self, growth: f64) {
+        let l = growth.ln();
+        self.sum_log += l;
+        self.block_sum += l;
+        self.measured += 1;
+        let m = self.measured;
+        if m % self.block_intervals == 0 {
+            self.block_means
+                .push(self.block_sum / (self.block_intervals as f64 * self.interval_time));
+            self.block_sum = 0.0;
+        }
+        if m % self.record_every == 0 || m == self.requested {
             let time = m as f64 * self.interval_time;
             self.convergence.push((time, self.sum_log / time));
         }
@@ -167,6 +190,45 @@ impl Accumulator {
 
     fn estimate(&self) -> f64 {
         self.sum_log / (self.measured as f64 * self.interval_time)
+    }
+
+    /// After the loop: make sure the final estimate is the last record (an early stop ends
+    /// between regular records).
+    fn close(&mut self) {
+        let time = self.measured as f64 * self.interval_time;
+        if self.convergence.last().map(|&(t, _)| t) != Some(time) && self.measured > 0 {
+            self.convergence.push((time, self.sum_log / time));
+        }
+    }
+
+    /// Standard deviation of the block exponents over √(blocks); NaN below two blocks.
+    fn standard_error(&self) -> f64 {
+        let b = self.block_means.len();
+        if b < 2 {
+            return f64::NAN;
+        }
+        let mean = self.block_means.iter().sum::<f64>() / b as f64;
+        let var = self
+            .block_means
+            .iter()
+            .map(|v| (v - mean) * (v - mean))
+            .sum::<f64>()
+            / (b - 1) as f64;
+        (var / b as f64).sqrt()
+    }
+
+    /// Whether the early-stop rule decides the sign now (checked at block boundaries).
+    fn decided(&self, rule: Option<EarlyStop>) -> bool {
+        match rule {
+            Some(es)
+                if self.measured >= es.min_intervals
+                    && self.measured % self.block_intervals == 0 =>
+            {
+                let se = self.standard_error();
+                se.is_finite() && self.estimate().abs() >= es.significance * se
+            }
+            _ => false,
+        }
     }
 }
 
@@ -276,7 +338,10 @@ where
             });
         }
         if n >= settings.transient_intervals {
-            acc.add(n - settings.transient_intervals + 1, d / d0);
+            acc.add(d / d0);
+            if acc.decided(settings.early_stop) {
+                break;
+            }
         }
         let scale = d0 / d;
         for i in 0..N {
@@ -285,6 +350,7 @@ where
             }
         }
     }
+    acc.close();
     let mle = acc.estimate();
     let time_base = settings.time_base;
     let per_revolution = time_base.per_revolution(mle);
@@ -293,6 +359,9 @@ where
         unit: time_base.unit().to_string(),
         per_revolution,
         per_revolution_unit: per_revolution.map(|_| PER_REVOLUTION.to_string()),
+        standard_error: acc.standard_error(),
+        blocks: acc.block_means.len() as u64,
+        measured_intervals: acc.measured,
         convergence: acc.convergence,
         method: format!(
             "Benettin two-trajectory renormalisation of a flow: {}, Δt = {h}, d₀ = {d0:e}, \
@@ -300,7 +369,7 @@ where
             mode_words(&integrator.mode),
             k as f64 * h,
             settings.transient_intervals,
-            settings.measured_intervals
+            acc.measured
         ),
         settings: *settings,
         integrator: Some(diag),
@@ -350,26 +419,117 @@ where
             });
         }
         if n >= settings.transient_intervals {
-            acc.add(n - settings.transient_intervals + 1, d / d0);
+            acc.add(d / d0);
+            if acc.decided(settings.early_stop) {
+                break;
+            }
         }
         let scale = d0 / d;
         for i in 0..N {
             b[i] = a[i] + (b[i] - a[i]) * scale;
         }
     }
+    acc.close();
     Ok(LyapunovEstimate {
         mle: acc.estimate(),
         unit: PER_ITERATION.to_string(),
         per_revolution: None,
         per_revolution_unit: None,
+        standard_error: acc.standard_error(),
+        blocks: acc.block_means.len() as u64,
+        measured_intervals: acc.measured,
         convergence: acc.convergence,
         method: format!(
             "Benettin two-trajectory renormalisation of a map: d₀ = {d0:e}, renormalised every \
              {k} iterations, {} transient + {} measured intervals",
-            settings.transient_intervals, settings.measured_intervals
+            settings.transient_intervals, acc.measured
         ),
         settings: *settings,
         integrator: None,
         nonsmooth_handling: NONSMOOTH_TWO_TRAJECTORY_MAP.to_string(),
     })
+}
+
+#[cfg(test)]
+mod spread_tests {
+    use super::*;
+    use crate::reference::Logistic;
+
+    /// The period-2 orbit of the logistic map at r = 3.2: x± = (r + 1 ± √((r+1)(r−3)))/(2r).
+    fn period_two_logs(r: f64) -> (f64, f64) {
+        let d = ((r + 1.0) * (r - 3.0)).sqrt();
+        let (xp, xm) = ((r + 1.0 + d) / (2.0 * r), (r + 1.0 - d) / (2.0 * r));
+        (
+            (r * (1.0 - 2.0 * xp)).abs().ln(),
+            (r * (1.0 - 2.0 * xm)).abs().ln(),
+        )
+    }
+
+    /// Oracle: on the logistic map's period-2 orbit (r = 3.2) the growth per iteration
+    /// alternates exactly between |f′(x₊)| and |f′(x₋)|, so with blocks of 3 iterations the
+    /// block exponents alternate between (2a + b)/3 and (a + 2b)/3 (a, b = ln|f′(x±)|); over
+    /// 20 blocks the standard error is their sample standard deviation over √20, and the
+    /// exponent is (a + b)/2. Tolerance: the two trajectories are d₀ = 1e-8 apart, so each
+    /// growth factor is a secant slope, off the derivative by at most d₀·|f″|/|f′| = 2r·d₀/|f′|
+    /// in relative terms (the transient of 5 000 iterations at the multiplier
+    /// |f′(x₊)f′(x₋)| = 0.16 has converged to rounding); twice that bound on each logarithm.
+    #[test]
+    fn standard_error_of_alternating_block_exponents() {
+        let r = 3.2;
+        let (a, b) = period_two_logs(r);
+        let d0 = BenettinSettings::default().initial_separation;
+        let tolerance = 2.0 * 2.0 * r * d0 / a.min(b).exp();
+        let settings = BenettinSettings {
+            renormalisation_interval: 1,
+            transient_intervals: 5_000,
+            measured_intervals: 60,
+            block_intervals: 3,
+            ..BenettinSettings::default()
+        };
+        let e = benettin_map(&Logistic { r }, [0.3], &settings).unwrap();
+        assert_eq!(e.blocks, 20);
+        assert_eq!(e.measured_intervals, 60);
+        let (hi, lo) = ((2.0 * a + b) / 3.0, (a + 2.0 * b) / 3.0);
+        let mean = (hi + lo) / 2.0;
+        let sd = ((10.0 * ((hi - mean).powi(2) + (lo - mean).powi(2))) / 19.0).sqrt();
+        let want = sd / 20f64.sqrt();
+        assert!(
+            (e.standard_error - want).abs() < tolerance,
+            "{} vs {want} (tolerance {tolerance:e})",
+            e.standard_error
+        );
+        assert!(
+            (e.mle - (a + b) / 2.0).abs() < tolerance,
+            "{} vs {}",
+            e.mle,
+            (a + b) / 2.0
+        );
+    }
+
+    /// Oracle: a strictly contracting response (the same period-2 orbit, λ = (a + b)/2 < 0)
+    /// decides its sign at the first check: with `min_intervals` = 12 and blocks of 3, the
+    /// estimator stops after 12 of the 6 000 requested intervals, and the last convergence
+    /// record is the estimate. Without the rule it runs all 6 000.
+    #[test]
+    fn early_stop_ends_a_decided_run() {
+        let mut settings = BenettinSettings {
+            renormalisation_interval: 1,
+            transient_intervals: 5_000,
+            measured_intervals: 6_000,
+            block_intervals: 3,
+            record_every: 5,
+            early_stop: Some(EarlyStop {
+                min_intervals: 12,
+                significance: 3.0,
+            }),
+            ..BenettinSettings::default()
+        };
+        let e = benettin_map(&Logistic { r: 3.2 }, [0.3], &settings).unwrap();
+        assert_eq!(e.measured_intervals, 12);
+        assert_eq!(e.convergence.last().unwrap(), &(12.0, e.mle));
+        assert!(e.mle < 0.0);
+        settings.early_stop = None;
+        let full = benettin_map(&Logistic { r: 3.2 }, [0.3], &settings).unwrap();
+        assert_eq!(full.measured_intervals, 6_000);
+    }
 }

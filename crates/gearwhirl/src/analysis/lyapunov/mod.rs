@@ -152,6 +152,12 @@ pub enum JacobianSource {
     FiniteDifference,
 }
 
+/// Revolutions per block of the convergence spread for rotor models
+/// ([`BenettinSettings::revolutions`]): 20 revolutions are many periods of the slowest
+/// oscillation of a torus's finite-time exponent at the speeds of interest, and a 100-revolution
+/// run still has five blocks.
+pub const REVOLUTIONS_PER_BLOCK: u64 = 20;
+
 /// Settings of the two-trajectory (Benettin) estimator of the largest exponent.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BenettinSettings {
@@ -172,11 +178,30 @@ pub struct BenettinSettings {
     pub record_every: u64,
     /// Units of a flow's time (ignored by maps, whose exponents are per iteration).
     pub time_base: TimeBase,
+    /// Measured intervals per block of the convergence spread (≥ 1): the estimate's standard
+    /// error is the standard deviation of the block means over √(number of blocks)
+    /// ([`LyapunovEstimate::standard_error`]).
+    pub block_intervals: u64,
+    /// Stop before `measured_intervals` once the exponent's sign is decided
+    /// ([`EarlyStop`]), or always run the full length (`None`).
+    pub early_stop: Option<EarlyStop>,
+}
+
+/// A sequential stopping rule for the two-trajectory estimator: at every block boundary from
+/// `min_intervals` measured intervals on, stop when `|λ| ≥ significance · standard error`
+/// (the sign is decided: chaotic, or a contracting periodic response). A response whose
+/// exponent is zero (a torus) never meets it and runs the full `measured_intervals`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarlyStop {
+    /// Measured intervals before the first check (≥ 2 blocks).
+    pub min_intervals: u64,
+    /// Number of standard errors that decides the sign (> 0).
+    pub significance: f64,
 }
 
 impl Default for BenettinSettings {
     /// Renormalise every 10 steps, d₀ = 1e-8, 100 transient and 10 000 measured intervals,
-    /// every interval recorded, per unit time.
+    /// every interval recorded, blocks of 500 intervals, no early stop, per unit time.
     fn default() -> Self {
         BenettinSettings {
             renormalisation_interval: 10,
@@ -185,6 +210,8 @@ impl Default for BenettinSettings {
             measured_intervals: 10_000,
             record_every: 1,
             time_base: TimeBase::UnitTime,
+            block_intervals: 500,
+            early_stop: None,
         }
     }
 }
@@ -206,6 +233,8 @@ impl BenettinSettings {
             measured_intervals: measured_revolutions,
             record_every: 1,
             time_base: TimeBase::SpinAngle,
+            block_intervals: REVOLUTIONS_PER_BLOCK,
+            early_stop: None,
         }
     }
 
@@ -216,6 +245,11 @@ impl BenettinSettings {
         )?;
         require_positive("initial_separation", self.initial_separation)?;
         require_count("measured_intervals", self.measured_intervals)?;
+        require_count("block_intervals", self.block_intervals)?;
+        if let Some(es) = self.early_stop {
+            require_count("early_stop.min_intervals", es.min_intervals)?;
+            require_positive("early_stop.significance", es.significance)?;
+        }
         require_count("record_every", self.record_every)
     }
 }
@@ -298,6 +332,17 @@ pub struct LyapunovEstimate {
     /// Running estimate (in [`Self::unit`]) against the measured time since the end of the
     /// transient (flows: in the system's time; maps: in iterations).
     pub convergence: Vec<(f64, f64)>,
+    /// The convergence spread: the standard deviation of the exponents of the complete
+    /// blocks of [`BenettinSettings::block_intervals`] measured intervals, over the square
+    /// root of their number (in [`Self::unit`]); NaN with fewer than two complete blocks. For
+    /// a torus the block exponents scatter about zero, so `|mle|` stays within a few standard
+    /// errors; a contracting periodic or a chaotic response leaves that band as the run grows.
+    pub standard_error: f64,
+    /// Complete blocks behind [`Self::standard_error`].
+    pub blocks: u64,
+    /// Intervals actually measured (fewer than `settings.measured_intervals` when
+    /// [`BenettinSettings::early_stop`] decided the sign first).
+    pub measured_intervals: u64,
     /// The method in words, with its numerical settings.
     pub method: String,
     /// The settings that produced the estimate.
@@ -313,6 +358,13 @@ impl fmt::Display for LyapunovEstimate {
         write!(f, "λ_max = {:.6} {}", self.mle, self.unit)?;
         if let (Some(v), Some(u)) = (self.per_revolution, &self.per_revolution_unit) {
             write!(f, " = {v:.6} {u}")?;
+        }
+        if self.standard_error.is_finite() {
+            write!(
+                f,
+                " (standard error {:.2e} from {} blocks)",
+                self.standard_error, self.blocks
+            )?;
         }
         write!(f, " [{}; {}]", self.method, self.nonsmooth_handling)
     }

@@ -126,6 +126,7 @@ fn lorenz_benettin(measured_time: f64) -> LyapunovEstimate {
         measured_intervals: (measured_time / 0.1).round() as u64,
         record_every: 100,
         time_base: TimeBase::UnitTime,
+        ..BenettinSettings::default()
     };
     benettin_flow::<_, 3, 6>(&Lorenz::default(), 0.0, [1.0, 1.0, 1.0], &rk4, &settings).unwrap()
 }
