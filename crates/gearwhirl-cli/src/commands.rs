@@ -7,7 +7,7 @@ use gearwhirl::analysis::bifurcation::{
     fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
     SweepOptions, SweepPoint,
 };
-use gearwhirl::analysis::classify::{classify, ClassifySettings, ResponseClass};
+use gearwhirl::analysis::classify::{Classification, ClassifySettings, ResponseClass};
 use gearwhirl::analysis::response::{run_response, Response, ResponseSettings};
 use gearwhirl::config::{sweep_values, Analysis, RawStudy, Study, SweepParameter, PRESETS};
 use gearwhirl::model::water_gear_rotor::WaterGearRotor;
@@ -328,7 +328,11 @@ fn sweep<M: RotorModel<N>, const N: usize>(
         reliability_tolerance: study.tolerance,
         parallel: true,
         // Everything that determines a point: the study (with its --sets) and the parameter.
-        fingerprint: fingerprint(&format!("{:?}|{}|mle={mle}", study.raw, param.short())),
+        fingerprint: fingerprint(&format!(
+            "{POINT_FORMAT}|{:?}|{}|mle={mle}",
+            study.raw,
+            param.short()
+        )),
         mle: mle.then(|| mle_settings(study)),
     };
     let d = run_sweep(&param.short(), values, build, &study.response, &opts);
@@ -336,24 +340,32 @@ fn sweep<M: RotorModel<N>, const N: usize>(
     d
 }
 
-/// Benettin settings of a sweep's per-point exponent: renormalised every revolution, 10
-/// revolutions of alignment, then `recorded_revolutions` measured, per unit τ.
+/// Benettin settings of a sweep's per-point exponent (`integration.lyapunov_*` keys):
+/// renormalised every revolution, per unit τ, with the sequential stop.
 pub(crate) fn mle_settings(study: &Study) -> gearwhirl::analysis::lyapunov::BenettinSettings {
-    let st = &study.response;
-    let mut bs = gearwhirl::analysis::lyapunov::BenettinSettings::revolutions(
-        st.steps_per_revolution,
-        10,
-        st.recorded_revolutions as u64,
-    );
-    bs.time_base = gearwhirl::analysis::lyapunov::TimeBase::SpinAngle;
-    bs
+    study.point_lyapunov
 }
 
-/// The class of a sweep point from its section (x_b, x_g, x_r) and exponent.
-fn class_of(p: &SweepPoint) -> Option<ResponseClass> {
-    p.status
-        .is_ok()
-        .then(|| classify(&p.section, &[0, 4, 6], p.mle, &ClassifySettings::default()))
+/// Program version and sweep-point format in every fingerprint: a resumed sweep never reuses
+/// points saved by another version (whose exponent or fields may differ).
+const POINT_FORMAT: &str = concat!("gearwhirl ", env!("CARGO_PKG_VERSION"), " point format 2");
+
+/// The state components a sweep point is classified on: x_b, x_r, x_g.
+const CLASS_COMPONENTS: [usize; 3] = [0, 4, 6];
+
+/// The classification of a sweep point from its section (x_b, x_r, x_g), its run's error
+/// estimate and its exponent with the exponent's spread.
+pub(crate) fn classification_of(p: &SweepPoint) -> Option<Classification> {
+    let settings = ClassifySettings {
+        significance: gearwhirl::config::POINT_LYAPUNOV_SIGNIFICANCE,
+        ..ClassifySettings::default()
+    };
+    p.classify(&CLASS_COMPONENTS, &settings)
+}
+
+/// The class of a sweep point ([`classification_of`]).
+pub(crate) fn class_of(p: &SweepPoint) -> Option<ResponseClass> {
+    classification_of(p).map(|c| c.class)
 }
 
 /// The study at a grid cell (two parameters set).
@@ -410,14 +422,17 @@ fn map_grid<M: RotorModel<N>, const N: usize>(
         progress: &tick,
         reliability_tolerance: study.tolerance,
         parallel: true,
-        fingerprint: fingerprint(&format!("{:?}|map|{:?}|{:?}|mle={mle}", study.raw, x, y)),
+        fingerprint: fingerprint(&format!(
+            "{POINT_FORMAT}|{:?}|map|{:?}|{:?}|mle={mle}",
+            study.raw, x, y
+        )),
         mle: mle.then(|| mle_settings(study)),
     };
     let d = run_sweep("cell", &index, build, &study.response, &opts);
     bar.finish_and_clear();
     let mut rows = Vec::with_capacity(cells);
     let mut lines = vec![format!(
-        "{},{},status,class,mle_per_tau",
+        "{},{},status,class,mle_per_tau,mle_standard_error,mle_status",
         x.0.short(),
         y.0.short()
     )];
@@ -427,14 +442,22 @@ fn map_grid<M: RotorModel<N>, const N: usize>(
         let (vx, vy) = (x.1[k % x.1.len()], y.1[k / x.1.len()]);
         let class = class_of(p);
         lines.push(format!(
-            "{vx:?},{vy:?},{},{},{}",
+            "{vx:?},{vy:?},{},{},{},{},{}",
             p.status.label,
             class.map(|c| c.name()).unwrap_or_default(),
-            p.mle.map(|m| format!("{m:?}")).unwrap_or_default()
+            p.mle.map(|m| format!("{m:?}")).unwrap_or_default(),
+            p.mle_standard_error
+                .map(|m| format!("{m:?}"))
+                .unwrap_or_default(),
+            p.mle_status
+                .as_deref()
+                .unwrap_or_default()
+                .replace(',', ";"),
         ));
         rows.push(json!({
             "x": vx, "y": vy, "status": p.status.label,
             "class": class.map(|c| c.name()), "mle": p.mle,
+            "mle_standard_error": p.mle_standard_error, "mle_status": p.mle_status,
         }));
         if let Some(c) = class {
             classed.push((vx, vy, c.colour_index()));
@@ -505,6 +528,7 @@ fn check_values(study: &Study, param: &SweepParameter, values: &[f64]) -> Result
 /// One sweep point as JSON; the Poincaré points only when asked (the manifest refers to the
 /// CSV instead, which keeps a 1 000-point sweep's memory small).
 fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value {
+    let c = classification_of(p);
     let mut v = json!({
         "value": p.value,
         "branch": p.branch.name(),
@@ -516,7 +540,11 @@ fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value 
         "wall_seconds": p.wall_seconds,
         "mle": p.mle,
         "mle_unit": p.mle.map(|_| "1/τ (per unit dimensionless time)"),
-        "class": class_of(p).map(|c| c.name()),
+        "mle_standard_error": p.mle_standard_error,
+        "mle_revolutions": p.mle_revolutions,
+        "mle_status": p.mle_status,
+        "class": c.as_ref().map(|c| c.class.name()),
+        "class_reason": c.as_ref().map(|c| c.reason.clone()),
         "file": file,
     });
     if with_poincare {
@@ -559,8 +587,9 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
         .points
         .iter()
         .map(|p| {
+            let c = classification_of(p);
             format!(
-                "{:?},{},{},{},{},{:?},{},{},{},\"{}\"",
+                "{:?},{},{},{},{},{:?},{},{},{},{},{},{},\"{}\",\"{}\"",
                 p.value,
                 p.branch.name(),
                 p.index,
@@ -569,7 +598,16 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
                 p.max_error_estimate,
                 p.max_substeps,
                 p.mle.map(|m| format!("{m:?}")).unwrap_or_default(),
-                class_of(p).map(|c| c.name()).unwrap_or_default(),
+                p.mle_standard_error
+                    .map(|m| format!("{m:?}"))
+                    .unwrap_or_default(),
+                p.mle_revolutions.map(|m| m.to_string()).unwrap_or_default(),
+                p.mle_status
+                    .as_deref()
+                    .unwrap_or_default()
+                    .replace(',', ";"),
+                c.as_ref().map(|c| c.class.name()).unwrap_or_default(),
+                c.map(|c| c.reason).unwrap_or_default().replace('"', "'"),
                 p.status.detail.replace('"', "'")
             )
         })
@@ -577,7 +615,8 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize>(
     out.text(
         &format!("{name}-status.csv"),
         &format!(
-            "value,branch,point,status,reliable,max_error_estimate,max_substeps,mle_per_tau,class,detail\n{}\n",
+            "value,branch,point,status,reliable,max_error_estimate,max_substeps,mle_per_tau,\
+             mle_standard_error,mle_revolutions,mle_status,class,class_reason,detail\n{}\n",
             status_rows.join("\n")
         ),
     )?;
@@ -1026,6 +1065,8 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
         "unit": est.unit,
         "mle_per_revolution": est.per_revolution,
         "per_revolution_unit": est.per_revolution_unit,
+        "mle_standard_error": est.standard_error.is_finite().then_some(est.standard_error),
+        "mle_blocks": est.blocks,
         "method": est.method,
         "nonsmooth_handling": est.nonsmooth_handling,
         "initial_separation": separation,

@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use gearwhirl::analysis::bifurcation::{BifurcationDiagram, Branch, Continuation};
-use gearwhirl::analysis::classify::{classify, ClassifySettings, ResponseClass};
+use gearwhirl::analysis::classify::ResponseClass;
 use gearwhirl::analysis::response::Response;
 use gearwhirl::analysis::spectrum::{amplitude_spectrum, Spectrum, Window};
 use gearwhirl::config::{FigureFormat, Study, SweepParameter};
@@ -182,7 +182,9 @@ pub fn simulation_figures<const N: usize>(
 }
 
 fn classes(p: &gearwhirl::analysis::bifurcation::SweepPoint) -> u8 {
-    classify(&p.section, &[0, 4, 6], p.mle, &ClassifySettings::default()).colour_index()
+    crate::commands::class_of(p)
+        .unwrap_or(ResponseClass::NonPeriodic)
+        .colour_index()
 }
 
 /// Bifurcation diagram: section values of each signal against the parameter; with two

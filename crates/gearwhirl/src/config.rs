@@ -23,6 +23,7 @@
 
 use crate::analysis::bifurcation::Continuation;
 use crate::analysis::equilibrium::{static_equilibrium, NewtonSettings};
+use crate::analysis::lyapunov::{BenettinSettings, EarlyStop};
 use crate::analysis::response::ResponseSettings;
 use crate::error::{require_finite, require_positive, InputError};
 use crate::integrate::rk4::Rk4Mode;
@@ -264,6 +265,14 @@ pub struct RawIntegration {
     pub probe_interval: u32,
     /// Stop as diverged when any |state| exceeds this (units of C).
     pub divergence_bound: f64,
+    /// Per-point largest exponent of sweeps and maps (`--mle`): revolutions from the end of
+    /// the run, renormalised once per revolution, before measuring (aligns the separation).
+    pub lyapunov_transient_revolutions: u32,
+    /// Per-point exponent: revolutions measured at most. A torus (exponent zero) uses all of
+    /// them; the run stops earlier once the sign is 3 standard errors clear of zero.
+    pub lyapunov_revolutions: u32,
+    /// Per-point exponent: revolutions measured before the first sign check.
+    pub lyapunov_min_revolutions: u32,
 }
 
 impl Default for RawIntegration {
@@ -277,6 +286,9 @@ impl Default for RawIntegration {
             max_substeps: 4096,
             probe_interval: 64,
             divergence_bound: 1.0e3,
+            lyapunov_transient_revolutions: 10,
+            lyapunov_revolutions: 400,
+            lyapunov_min_revolutions: 100,
         }
     }
 }
@@ -576,7 +588,14 @@ pub struct Study {
     pub formats: Vec<FigureFormat>,
     /// Analyses for `gearwhirl run`.
     pub analyses: Vec<Analysis>,
+    /// Settings of the per-point largest exponent of sweeps and maps (`--mle`).
+    pub point_lyapunov: BenettinSettings,
 }
+
+/// Standard errors that decide the sign of a sweep point's exponent, both for the sequential
+/// stop of its estimate and for the classification
+/// ([`crate::analysis::classify::ClassifySettings::significance`]).
+pub const POINT_LYAPUNOV_SIGNIFICANCE: f64 = 3.0;
 
 /// A sweepable parameter.
 #[derive(Debug, Clone, PartialEq)]
@@ -890,6 +909,30 @@ impl RawStudy {
                 max_substeps: it.max_substeps,
             },
         };
+        positive_int("integration.lyapunov_revolutions", it.lyapunov_revolutions)?;
+        positive_int(
+            "integration.lyapunov_min_revolutions",
+            it.lyapunov_min_revolutions,
+        )?;
+        if it.lyapunov_min_revolutions > it.lyapunov_revolutions {
+            return Err(InputError::range(
+                "integration.lyapunov_min_revolutions",
+                it.lyapunov_min_revolutions,
+                format!(
+                    "[1, integration.lyapunov_revolutions = {}]",
+                    it.lyapunov_revolutions
+                ),
+            ));
+        }
+        let mut point_lyapunov = BenettinSettings::revolutions(
+            it.steps_per_revolution,
+            it.lyapunov_transient_revolutions as u64,
+            it.lyapunov_revolutions as u64,
+        );
+        point_lyapunov.early_stop = Some(EarlyStop {
+            min_intervals: it.lyapunov_min_revolutions as u64,
+            significance: POINT_LYAPUNOV_SIGNIFICANCE,
+        });
         positive_int("output.series_every", self.output.series_every)?;
         let response = ResponseSettings {
             steps_per_revolution: it.steps_per_revolution,
@@ -1114,6 +1157,7 @@ impl RawStudy {
             tolerance: it.tolerance,
             formats,
             analyses,
+            point_lyapunov,
         };
         // The initial state must be inside the clearance (every film of the chosen model).
         let e = if study.is_extended() {

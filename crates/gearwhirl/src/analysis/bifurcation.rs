@@ -130,9 +130,19 @@ pub struct SweepPoint {
     #[serde(default)]
     pub fingerprint: u64,
     /// Largest Lyapunov exponent (per unit τ) from the end of the run, when the sweep asked
-    /// for it ([`SweepOptions::mle`]).
+    /// for it ([`SweepOptions::mle`]) and it could be computed.
     #[serde(default)]
     pub mle: Option<f64>,
+    /// Its convergence spread (standard error of the block exponents, per unit τ).
+    #[serde(default)]
+    pub mle_standard_error: Option<f64>,
+    /// Revolutions it was measured over (the sequential stop may end a decided run early).
+    #[serde(default)]
+    pub mle_revolutions: Option<u64>,
+    /// `ok`, or why the exponent failed (a diverged or lost separation: the point's section
+    /// stands, but the exponent is missing for a reason, never silently).
+    #[serde(default)]
+    pub mle_status: Option<String>,
 }
 
 /// Serialises a float with NaN as `null` and reads `null` back as NaN (JSON has no NaN).
@@ -167,6 +177,7 @@ impl SweepPoint {
 
     /// Compares everything but the wall time.
     pub fn same_result(&self, other: &SweepPoint) -> bool {
+        let bits = |v: Option<f64>| v.map(f64::to_bits);
         let a = (
             self.index,
             self.value.to_bits(),
@@ -174,6 +185,8 @@ impl SweepPoint {
             &self.status,
             &self.section,
             &self.final_state,
+            (bits(self.mle), bits(self.mle_standard_error)),
+            (self.mle_revolutions, &self.mle_status),
         );
         let b = (
             other.index,
@@ -182,8 +195,38 @@ impl SweepPoint {
             &other.status,
             &other.section,
             &other.final_state,
+            (bits(other.mle), bits(other.mle_standard_error)),
+            (other.mle_revolutions, &other.mle_status),
         );
         a == b
+    }
+
+    /// The point's exponent with its spread, per unit τ with a section every 2π, for
+    /// [`crate::analysis::classify::classify`]; `None` without an exponent.
+    pub fn exponent(&self) -> Option<crate::analysis::classify::Exponent> {
+        self.mle.map(|value| crate::analysis::classify::Exponent {
+            value,
+            standard_error: self.mle_standard_error.unwrap_or(f64::NAN),
+            section_interval: std::f64::consts::TAU,
+        })
+    }
+
+    /// Classifies the point from its section (the state `components`), its run's error
+    /// estimate and its exponent; `None` for a point that did not finish.
+    pub fn classify(
+        &self,
+        components: &[usize],
+        settings: &crate::analysis::classify::ClassifySettings,
+    ) -> Option<crate::analysis::classify::Classification> {
+        self.status.is_ok().then(|| {
+            crate::analysis::classify::classify(
+                &self.section,
+                components,
+                self.max_error_estimate,
+                self.exponent(),
+                settings,
+            )
+        })
     }
 }
 
@@ -288,6 +331,9 @@ where
             wall_seconds: 0.0,
             fingerprint,
             mle: None,
+            mle_standard_error: None,
+            mle_revolutions: None,
+            mle_status: None,
         },
         Ok((sys, x_default)) => {
             let x0 = start.unwrap_or(x_default);
@@ -297,17 +343,25 @@ where
             // The end of the run is on the attractor: continue from its state *and its time*
             // (with a non-integer tooth count the mesh forcing is not 2π-periodic, so
             // restarting the clock at 0 would jump the mesh phase off the attractor).
-            let mle = match (ok, mle) {
+            let exponent = match (ok, mle) {
                 (true, Some(bs)) => {
                     let cfg = Rk4Config {
                         step: settings.step(),
                         mode: settings.mode,
                     };
-                    sys.largest_lyapunov(r.report.t, r.report.x, &cfg, bs)
-                        .ok()
-                        .map(|e| e.mle)
+                    Some(sys.largest_lyapunov(r.report.t, r.report.x, &cfg, bs))
                 }
                 _ => None,
+            };
+            let (mle, mle_standard_error, mle_revolutions, mle_status) = match exponent {
+                Some(Ok(e)) => (
+                    Some(e.mle),
+                    e.standard_error.is_finite().then_some(e.standard_error),
+                    Some(e.measured_intervals),
+                    Some("ok".to_string()),
+                ),
+                Some(Err(err)) => (None, None, None, Some(format!("failed: {err}"))),
+                None => (None, None, None, None),
             };
             SweepPoint {
                 index,
@@ -330,6 +384,9 @@ where
                 wall_seconds: r.wall_seconds,
                 fingerprint,
                 mle,
+                mle_standard_error,
+                mle_revolutions,
+                mle_status,
             }
         }
     }
@@ -709,13 +766,23 @@ mod tests {
         assert_eq!(d.failures(), 1);
     }
 
-    /// Oracle: with `mle` set, each ok point carries the largest exponent: negative at the
-    /// period-1 point s = 1.0, positive at s = 0.33 (chaotic in the default set: 1.2 per unit τ
-    /// in long runs); short runs, so only the signs are asserted.
+    /// Oracle: the per-point exponent is Benettin's estimate continued from the end of the
+    /// point's own run — its final state *at its final time* — bit for bit (same settings, same
+    /// integrator). With a non-integer tooth count (20.5: the mesh forcing is not 2π-periodic)
+    /// restarting the clock at 0 would change it; the test checks that it does, so the
+    /// equality cannot hold by accident. The exponent's spread and length are reported.
     #[test]
-    fn sweep_reports_the_mle_per_point() {
-        let values = [1.0, 0.33];
-        let mut bs = BenettinSettings::revolutions(600, 5, 30);
+    fn sweep_exponent_continues_the_run_at_its_true_time() {
+        let teeth = |s: f64| -> Result<(WaterGearRotor, [f64; STATES]), String> {
+            let p = Parameters {
+                pinion_teeth: 20.5,
+                ..Parameters::default()
+            };
+            let m = WaterGearRotor::new(&p, &Options::default(), s).map_err(|e| e.to_string())?;
+            let x0 = m.default_initial_state();
+            Ok((m, x0))
+        };
+        let mut bs = BenettinSettings::revolutions(600, 5, 40);
         bs.time_base = crate::analysis::lyapunov::TimeBase::SpinAngle;
         let opts = SweepOptions {
             continuation: Continuation::None,
@@ -726,11 +793,53 @@ mod tests {
             fingerprint: 1,
             mle: Some(bs),
         };
-        let d = run_sweep("s", &values, build, &settings(), &opts);
-        let m1 = d.points[0].mle.expect("mle at s = 1");
-        let m033 = d.points[1].mle.expect("mle at s = 0.33");
-        assert!(m1 < 0.0, "{m1}");
-        assert!(m033 > 0.1, "{m033}");
+        let d = run_sweep("s", &[1.0], teeth, &settings(), &opts);
+        let p = &d.points[0];
+        assert_eq!(p.mle_status.as_deref(), Some("ok"));
+        assert_eq!(p.mle_revolutions, Some(40));
+        assert!(p
+            .mle_standard_error
+            .is_some_and(|e| e.is_finite() && e > 0.0));
+        let (m, x0) = teeth(1.0).unwrap();
+        let r = run_response(&m, x0, &settings());
+        let cfg = Rk4Config {
+            step: settings().step(),
+            mode: settings().mode,
+        };
+        let at_end = m
+            .largest_lyapunov(r.report.t, r.report.x, &cfg, &bs)
+            .unwrap();
+        let at_zero = m.largest_lyapunov(0.0, r.report.x, &cfg, &bs).unwrap();
+        assert_eq!(p.mle.map(f64::to_bits), Some(at_end.mle.to_bits()));
+        assert_ne!(at_zero.mle.to_bits(), at_end.mle.to_bits());
+    }
+
+    /// A failed exponent is a status, not a silent gap: settings the estimator rejects
+    /// (a zero renormalisation interval) leave the point's section in place, no exponent, and
+    /// `mle_status` saying why.
+    #[test]
+    fn failed_exponent_is_reported_as_a_status() {
+        let mut bs = BenettinSettings::revolutions(600, 5, 40);
+        bs.renormalisation_interval = 0;
+        let opts = SweepOptions {
+            continuation: Continuation::None,
+            store: None,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: false,
+            fingerprint: 1,
+            mle: Some(bs),
+        };
+        let d = run_sweep("s", &[1.0], build, &settings(), &opts);
+        let p = &d.points[0];
+        assert!(p.status.is_ok());
+        assert!(!p.section.is_empty());
+        assert_eq!(p.mle, None);
+        let status = p.mle_status.as_deref().unwrap_or_default();
+        assert!(
+            status.starts_with("failed:") && status.contains("renormalisation_interval"),
+            "{status}"
+        );
     }
 
     /// linspace includes both ends exactly.
