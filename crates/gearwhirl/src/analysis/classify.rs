@@ -228,7 +228,7 @@ pub fn detect_period(
     (1..=largest_period(points.len(), settings)).find_map(|p| {
         let mut worst = 0.0f64;
         for d in differences(points, components, p) {
-            if !(d <= tolerance) {
+            if d > tolerance || d.is_nan() {
                 return None;
             }
             worst = worst.max(d);
@@ -249,7 +249,7 @@ pub fn converging_period(
     settings: &ClassifySettings,
 ) -> Option<usize> {
     let g = exponent.value * exponent.section_interval;
-    if components.is_empty() || !(g < 0.0) {
+    if components.is_empty() || g.is_nan() || g >= 0.0 {
         return None;
     }
     (1..=largest_period(points.len(), settings)).find(|&p| {
