@@ -30,7 +30,7 @@ const FAST: [&str; 4] = [
 /// Every bad input exits with 2, names the field and writes no output folder.
 #[test]
 fn bad_input_exits_2_names_the_field_and_writes_nothing() {
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 10] = [
         (
             &["--set", "parameters.radial_clearance_m=-1e-4"],
             "parameters.radial_clearance_m",
@@ -51,6 +51,26 @@ fn bad_input_exits_2_names_the_field_and_writes_nothing() {
         ),
         (&["--set", "model.film_law=finite"], "unknown variant"),
         (&["--preset", "pump"], "pump"),
+        (
+            &[
+                "--set",
+                "model.mesh_stiffness=rectangular",
+                "--set",
+                "model.contact_ratio=1.9",
+                "--set",
+                "parameters.mesh_stiffness_variation=0.6",
+            ],
+            "parameters.mesh_stiffness_variation",
+        ),
+        (
+            &[
+                "--set",
+                "integration.lyapunov_min_revolutions=500",
+                "--set",
+                "integration.lyapunov_revolutions=400",
+            ],
+            "integration.lyapunov_min_revolutions",
+        ),
     ];
     for (args, needle) in cases {
         let out = tmp("bad");
@@ -368,10 +388,18 @@ fn lyapunov_json_on_the_model() {
     );
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     let mle = v["mle"].as_f64().unwrap();
+    // Oracle: the period-1 orbit's Floquet exponent ln ρ(M)/2π = −0.02152 per τ, from the
+    // spectral radius of its linearised period map (tests/lyapunov_variants.rs). A 60-interval
+    // estimate differs from it by at most ln(cond V)/(2π·60) ≈ 0.018 for an eigenvector basis
+    // with cond V ≤ 10³; and its own spread must resolve the sign (3 standard errors).
+    const FLOQUET_EXPONENT: f64 = -0.02152;
+    const ALIGNMENT_BOUND: f64 = 0.02;
     assert!(
-        mle < 0.0,
-        "period-1 point must have a negative MLE, got {mle}"
+        (mle - FLOQUET_EXPONENT).abs() < ALIGNMENT_BOUND,
+        "MLE {mle} against the Floquet exponent {FLOQUET_EXPONENT}"
     );
+    let se = v["mle_standard_error"].as_f64().unwrap();
+    assert!(mle < -3.0 * se, "sign not resolved: {mle} ± {se}");
     assert!(v["unit"].as_str().unwrap().contains("τ"));
     let sp = v["spectrum"].as_array().unwrap();
     assert_eq!(sp.len(), 18);
@@ -601,6 +629,8 @@ fn map_writes_a_class_grid() {
         .unwrap();
     assert_eq!(corner["class"], "period-1");
     assert!(corner["mle"].as_f64().unwrap() < 0.0);
+    assert_eq!(corner["mle_status"], "ok");
+    assert!(corner["mle_standard_error"].as_f64().unwrap() > 0.0);
     assert_eq!(
         std::fs::read_to_string(out.join("map-s-xi_r.csv"))
             .unwrap()

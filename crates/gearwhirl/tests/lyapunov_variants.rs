@@ -196,9 +196,13 @@ fn assert_outcome(name: &str, o: &Outcome) {
 
 const SPEED_RATIO: f64 = 0.5;
 
-fn base(options: Options, p: &Parameters) -> Outcome {
-    let m = WaterGearRotor::new(p, &options, SPEED_RATIO).unwrap();
+fn base_at(s: f64, options: Options, p: &Parameters) -> Outcome {
+    let m = WaterGearRotor::new(p, &options, s).unwrap();
     check::<_, STATES, { 2 * STATES }>(&m, m.default_initial_state())
+}
+
+fn base(options: Options, p: &Parameters) -> Outcome {
+    base_at(SPEED_RATIO, options, p)
 }
 
 fn extended(options: Options, v: ExtendedVariants) -> Outcome {
@@ -207,10 +211,16 @@ fn extended(options: Options, v: ExtendedVariants) -> Outcome {
 }
 
 /// Oracle: the linearised once-per-revolution map (module docs). Tolerances:
-/// [`LINEARISED_TOLERANCE`], [`SPECTRAL_TOLERANCE`]. Base model, and V4 (quadratic damping).
+/// [`LINEARISED_TOLERANCE`], [`SPECTRAL_TOLERANCE`]. Base model at s = 0.5 and 1.0, and V4
+/// (quadratic damping).
 #[test]
 fn base_model_and_v4_match_the_linearised_period_map() {
     assert_outcome("base", &base(Options::default(), &Parameters::default()));
+    // s = 1.0, the other C-yardstick point (period-1, weakly attracting: λ ≈ −0.02 per τ).
+    assert_outcome(
+        "base at s = 1.0",
+        &base_at(1.0, Options::default(), &Parameters::default()),
+    );
     let p = Parameters {
         housing_quadratic_damping_ns2_per_m2: 2.0e4,
         ..Parameters::default()

@@ -1117,29 +1117,70 @@ mod tests {
         );
     }
 
-    /// Variant V1 freezes q at the static wind-up: q′ stays 0 and q stays q₀.
+    /// Variant V1 is the dynamic model constrained to q ≡ q₀, q′ ≡ 0. Oracles: (1) at 200
+    /// random states (with arbitrary q, q′ in the state vector), every lateral derivative of
+    /// the frozen model equals the dynamic model's evaluated at the same state with q = q₀,
+    /// q′ = 0 (an independent evaluation: the dynamic code path), and q′, q″ are 0 — equality
+    /// of the same arithmetic, so bit for bit; (2) q₀ is the static wind-up: with the lateral
+    /// coordinates and all velocities at zero and the time-averaged mesh (k_m = k_m0, no
+    /// transmission error), the dynamic model's torsional acceleration vanishes at q = q₀
+    /// (q₀ = β + f̂₀/κ_m: the dead-zone spring carries the preload). Tolerance 1e-12 of
+    /// f̂₀/(α_e s²) (rounding of q₀ − β).
     #[test]
-    fn frozen_torsion_keeps_q_at_static_wind_up() {
-        let o = Options {
+    fn frozen_torsion_is_the_dynamic_model_held_at_the_static_wind_up() {
+        let frozen = Options {
             torsion: Torsion::Frozen,
             ..Options::default()
         };
-        let m = WaterGearRotor::new(&Parameters::default(), &o, 1.0).unwrap();
-        let x0 = m.default_initial_state();
-        assert_eq!(x0[index::Q], m.frozen_wind_up());
-        // β + f̂0/κ_m = 0.5 + 0.2/4 = 0.55 for the §11 set.
-        assert!((m.frozen_wind_up() - 0.55).abs() < 1e-12);
-        let r = run_response(
-            &m,
-            x0,
-            &ResponseSettings {
-                transient_revolutions: 5,
-                recorded_revolutions: 1,
-                ..Default::default()
-            },
+        let s = 1.0;
+        let mf = WaterGearRotor::new(&Parameters::default(), &frozen, s).unwrap();
+        let md = WaterGearRotor::new(&Parameters::default(), &Options::default(), s).unwrap();
+        let q0 = mf.frozen_wind_up();
+        let mut rng = 0x5EED_0001u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((rng >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for _ in 0..200 {
+            let mut z = [0.0; STATES];
+            for v in z.iter_mut() {
+                *v = uniform(-0.3, 0.3);
+            }
+            let t = uniform(0.0, TAU);
+            let mut held = z;
+            held[index::Q] = q0;
+            held[index::Q + VELOCITY_OFFSET] = 0.0;
+            let (mut of, mut od) = ([0.0; STATES], [0.0; STATES]);
+            mf.rhs(t, &z, &mut of);
+            md.rhs(t, &held, &mut od);
+            for i in 0..STATES {
+                if i == index::Q || i == index::Q + VELOCITY_OFFSET {
+                    assert_eq!(of[i], 0.0, "held derivative {i}");
+                } else {
+                    assert_eq!(of[i].to_bits(), od[i].to_bits(), "derivative {i}");
+                }
+            }
+        }
+        let mut rest = [0.0; STATES];
+        rest[index::Q] = q0;
+        let static_mesh = Forcing {
+            cos_spin: 0.0,
+            sin_spin: 0.0,
+            mesh_factor: 1.0,
+            error: 0.0,
+            error_rate: 0.0,
+        };
+        let mut o = [0.0; STATES];
+        md.rhs_with(0.0, &static_mesh, &rest, &mut o);
+        let g = md.groups();
+        let scale = g.preload / (g.alpha_e * s * s);
+        assert!(
+            o[index::Q + VELOCITY_OFFSET].abs() < 1e-12 * scale,
+            "q'' = {} at q0 = {q0}",
+            o[index::Q + VELOCITY_OFFSET]
         );
-        assert_eq!(r.report.x[index::Q], m.frozen_wind_up());
-        assert_eq!(r.report.x[index::Q + VELOCITY_OFFSET], 0.0);
     }
 
     /// The divergence guard stops a run whose film closes, with the eccentricity reported.

@@ -564,35 +564,27 @@ fn rotor_mle(s: f64) -> (LyapunovEstimate, f64) {
     (e, clock.elapsed().as_secs_f64())
 }
 
-/// Oracle: the seed-000 default set is period-1 at s = 1.0 (the C yardstick of
-/// `water_gear_rotor`'s tests), so its largest exponent (the largest Floquet exponent) must
-/// be negative. Two-trajectory method, sub-stepped RK4 at Δτ = π/300, 100 transient + 100
-/// measured revolutions. Units: per unit τ and per revolution (× 2π).
+/// Oracle: the seed-000 default set at s = 2.0 is a torus (section on one closed curve,
+/// `tests/classification.rs`), whose largest exponent is exactly zero: the estimate must lie
+/// within 3 of its own standard errors of zero, and that spread must resolve the locked
+/// orbits' exponents (−0.002 … −0.011 per τ in the sweeps): standard error below 0.002.
+/// (The value of a period-1 orbit's exponent is checked against its linearised period map in
+/// `tests/lyapunov_variants.rs`.) Units: per unit τ and per revolution (× 2π).
 #[test]
-fn rotor_period_one_has_negative_mle() {
-    let (e, secs) = rotor_mle(1.0);
-    eprintln!("rotor s = 1.0: {e}\n  ({secs:.2} s wall)");
-    assert!(e.mle.is_finite() && e.mle < 0.0, "{e}");
+fn rotor_torus_exponent_is_zero_within_its_spread() {
+    let (e, secs) = rotor_mle(2.0);
+    eprintln!("rotor s = 2.0: {e}\n  ({secs:.2} s wall)");
+    assert!(
+        e.standard_error.is_finite() && e.standard_error < 2e-3,
+        "{e}"
+    );
+    assert!(e.mle.abs() <= 3.0 * e.standard_error, "{e}");
+    assert_eq!(e.blocks, 5);
     assert_eq!(e.unit, "1/τ (per unit dimensionless time)");
     assert_eq!(e.per_revolution_unit.as_deref(), Some(PER_REVOLUTION));
     assert_eq!(e.per_revolution, Some(e.mle * TAU));
     assert_eq!(e.nonsmooth_handling, NONSMOOTH_TWO_TRAJECTORY);
     assert_eq!(e.convergence.len(), 100);
-}
-
-/// The seed-000 default set at s = 2.0 is non-periodic in a sweep: report what the
-/// two-trajectory method gives (printed), asserting only finiteness and units.
-#[test]
-fn rotor_at_s2_reports_a_finite_mle() {
-    let (e, secs) = rotor_mle(2.0);
-    eprintln!("rotor s = 2.0: {e}\n  ({secs:.2} s wall)");
-    if let Some(d) = e.integrator {
-        eprintln!("  integrator: {d:?}");
-    }
-    assert!(e.mle.is_finite());
-    assert!(e.per_revolution.unwrap().is_finite());
-    assert_eq!(e.unit, "1/τ (per unit dimensionless time)");
-    assert_eq!(e.per_revolution_unit.as_deref(), Some(PER_REVOLUTION));
 }
 
 /// x′ = x²: blows up at t = 1 from x = 1.

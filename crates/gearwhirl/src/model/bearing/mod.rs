@@ -77,31 +77,52 @@ impl FilmLaw {
 
 #[cfg(test)]
 mod tests {
-    use super::test_support::{random_state, SplitMix64};
+    use super::test_support::{random_state, rel_err, SplitMix64};
     use super::*;
 
-    /// Oracle: each variant dispatches to its law (bit-for-bit equality; the long law scaled
-    /// by the conversion factor, one multiplication), and the default is Capone.
+    /// The quadrature oracles are good to ~1e-13; the laws are accepted at 1e-5 relative
+    /// (the same acceptance level as their own tests in `short` and `long`).
+    const QUADRATURE_REL_TOL: f64 = 1e-5;
+    /// Absolute floor (units of F_B) in the relative error, for forces near zero.
+    const FORCE_FLOOR: f64 = 1e-9;
+
+    /// Oracle: for every selectable law, `force_unit_spin` — the entry point the models call,
+    /// in units of F_B — equals direct quadrature of the pressure field that law names, at 200
+    /// random states with ε ≤ 0.9: the cavitated short-bearing film (Capone), the short
+    /// bearing over the fixed π arc, and the long-bearing boundary-value problem over the π arc
+    /// (rotated to Cartesian, times the unit conversion 24R²/L² at R/L = 0.5). A law wired to
+    /// the wrong field or a wrong unit factor fails by orders of magnitude. Tolerance
+    /// [`QUADRATURE_REL_TOL`]. The default law is Capone (spec §5.2, "Default: (a)").
     #[test]
-    fn film_law_dispatch() {
+    fn each_selectable_law_matches_the_quadrature_of_its_field() {
         assert_eq!(FilmLaw::default(), FilmLaw::ShortCapone);
         let k = long::long_to_short_units(0.5);
+        assert!((k - 6.0).abs() < 1e-15, "24 (R/L)² at R/L = 0.5");
         let mut rng = SplitMix64::new(0xF11A_0001);
+        let mut worst = 0.0f64;
         for _ in 0..200 {
             let [x, y, xd, yd] = random_state(&mut rng);
-            assert_eq!(
-                FilmLaw::ShortCapone.force_unit_spin(x, y, xd, yd, k),
-                short::capone_force(x, y, xd, yd)
-            );
-            assert_eq!(
-                FilmLaw::ShortPiFilm.force_unit_spin(x, y, xd, yd, k),
-                short::pi_film_short_force(x, y, xd, yd)
-            );
-            let l = long::long_pi_film_force(x, y, xd, yd);
-            assert_eq!(
-                FilmLaw::LongPiFilm.force_unit_spin(x, y, xd, yd, k),
-                [l[0] * k, l[1] * k]
-            );
+            let capone = short::short_bearing_quadrature(x, y, xd, yd, 1.0, 128);
+            let pi_short = short::pi_film_short_quadrature(x, y, xd, yd, 128);
+            let (eps, phi) = (x.hypot(y), y.atan2(x));
+            let (eps_dot, phi_dot) = ((x * xd + y * yd) / eps, (x * yd - y * xd) / (eps * eps));
+            let (qr, qt) = long::long_bearing_quadrature(eps, eps_dot, phi_dot, 48);
+            let (sn, cs) = phi.sin_cos();
+            let long_q = [(qr * cs - qt * sn) * k, (qr * sn + qt * cs) * k];
+            for (law, want) in [
+                (FilmLaw::ShortCapone, capone),
+                (FilmLaw::ShortPiFilm, pi_short),
+                (FilmLaw::LongPiFilm, long_q),
+            ] {
+                let got = law.force_unit_spin(x, y, xd, yd, k);
+                let e = rel_err(got, want, FORCE_FLOOR);
+                worst = worst.max(e);
+                assert!(
+                    e < QUADRATURE_REL_TOL,
+                    "{law:?} at ({x}, {y}, {xd}, {yd}): {got:?} vs {want:?}"
+                );
+            }
         }
+        eprintln!("FilmLaw entry points vs quadrature: max rel err {worst:.3e}");
     }
 }
