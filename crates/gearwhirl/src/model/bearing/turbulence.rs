@@ -224,14 +224,18 @@ mod tests {
         assert!(rel(TWO_POW_MINUS_THREE_QUARTERS, 2f64.powf(-0.75)) < 1e-16);
     }
 
-    /// Qualitative statements of spec §5.4 over the table Re = 1e3, 3e3, 1e4 (printed with
-    /// `--nocapture`): Constantinescu k_x within about 5 % of Ng–Pan (measured max 5.4 % at
-    /// 1e3, so the bound is 6 %); Constantinescu k_z falls increasingly below Ng–Pan, by
-    /// roughly a quarter at 1e4 (ratio in [0.70, 0.80]); Hirs well below both at 1e3 (both
-    /// factors), comparable (within 25 %) at 1e4; every factor ≥ 1 (turbulence raises load
-    /// capacity).
+    /// The qualitative statements of spec §5.4 ([DER] there), over its table Re = 1e3, 3e3, 1e4
+    /// (printed with `--nocapture`), each read at the precision the spec states it: "within
+    /// about 5 %" is one significant figure, so the Constantinescu–Ng–Pan k_x difference must
+    /// round to at most 5 % (< 5.5 %); "falls increasingly below … by roughly a quarter at 1e4"
+    /// → the k_z ratio decreases with Re and 1 − ratio is a quarter at one significant
+    /// figure, [0.2, 0.3]; "Hirs well below both near 1e3" → below both by more than the 5.5 %
+    /// the spec calls "within about"; "comparable at 1e4" → within that band of the range the
+    /// other two span. Every factor ≥ 1 (turbulence raises load capacity).
     #[test]
     fn qualitative_statements_of_the_spec() {
+        /// "About 5 %" at one significant figure.
+        const ABOUT_FIVE_PERCENT: f64 = 0.055;
         let (ng, co, hi) = (
             TurbulenceModel::NgPan,
             TurbulenceModel::Constantinescu,
@@ -249,7 +253,7 @@ mod tests {
                 co.kz(re),
                 hi.kz(re)
             );
-            assert!(rel(co.kx(re), ng.kx(re)) < 0.06, "kx at {re}");
+            assert!(rel(co.kx(re), ng.kx(re)) < ABOUT_FIVE_PERCENT, "kx at {re}");
             let ratio = co.kz(re) / ng.kz(re);
             assert!(ratio < prev_ratio, "kz ratio should fall: {ratio} at {re}");
             prev_ratio = ratio;
@@ -258,13 +262,18 @@ mod tests {
             }
         }
         assert!(
-            (0.70..=0.80).contains(&prev_ratio),
+            (0.2..=0.3).contains(&(1.0 - prev_ratio)),
             "kz ratio at 1e4: {prev_ratio}"
         );
-        assert!(hi.kx(1e3) < 0.7 * ng.kx(1e3) && hi.kx(1e3) < 0.7 * co.kx(1e3));
-        assert!(hi.kz(1e3) < 0.85 * ng.kz(1e3) && hi.kz(1e3) < 0.85 * co.kz(1e3));
-        for m in [ng, co] {
-            assert!(rel(hi.kx(1e4), m.kx(1e4)) < 0.25 && rel(hi.kz(1e4), m.kz(1e4)) < 0.35);
+        let below = 1.0 - ABOUT_FIVE_PERCENT;
+        for k in [TurbulenceModel::kx, TurbulenceModel::kz] {
+            assert!(k(&hi, 1e3) < below * k(&ng, 1e3).min(k(&co, 1e3)));
+            let (lo, up) = (k(&ng, 1e4).min(k(&co, 1e4)), k(&ng, 1e4).max(k(&co, 1e4)));
+            let h = k(&hi, 1e4);
+            assert!(
+                h > lo * below && h < up * (1.0 + ABOUT_FIVE_PERCENT),
+                "Hirs {h} not comparable to [{lo}, {up}] at 1e4"
+            );
         }
     }
 
