@@ -218,7 +218,9 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
     }
     if r.report.status.is_ok() && r.report.unreliable(study.tolerance) {
         eprintln!(
-            "warning: the result is unreliable: largest local-error estimate {:.2e} (tolerance {:.1e}),              stiffness/stability ratio {:.2} (> 1 means beyond RK4's stability limit);              use integration.method = \"rk4-substep\"",
+            "warning: the result is unreliable: largest local-error estimate {:.2e} (tolerance \
+             {:.1e}), stiffness/stability ratio {:.2} (> 1 means beyond RK4's stability limit); \
+             use integration.method = \"rk4-substep\"",
             r.report.max_error_estimate, study.tolerance, r.report.max_stability_ratio
         );
     }

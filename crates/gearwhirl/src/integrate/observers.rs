@@ -121,6 +121,12 @@ pub struct DivergenceGuard {
 impl<const N: usize> Observer<N> for DivergenceGuard {
     #[inline]
     fn observe(&mut self, _n: u64, _t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
+        // Fast path, branch-free over the components (vectorised): `|v| ≤ bound` is false for
+        // NaN and ±∞, so one combined test admits exactly the states the scan below admits.
+        let bound = self.bound;
+        if x.iter().fold(true, |ok, &v| ok & (v.abs() <= bound)) {
+            return ControlFlow::Continue(());
+        }
         for (index, &v) in x.iter().enumerate() {
             if !v.is_finite() {
                 return ControlFlow::Break(StopReason::Fault(StateFault::NonFinite { index }));

@@ -4,10 +4,14 @@
 //! observer sees the state at every grid point. Two modes ([`Rk4Mode`]):
 //!
 //! - **Plain** — one RK4 step per output step, the seed paper's method. Every
-//!   `probe_interval` steps the step is repeated as two half steps (step doubling) to
-//!   *measure* the local error `|y_h − y_{h/2,h/2}|/15`; the measurement never changes the
-//!   solution, and the run reports the largest estimate it saw together with the largest
-//!   ratio of the system's stiffness estimate to RK4's real-axis stability limit.
+//!   `probe_interval` steps (at most every second step) the pair of steps starting there is
+//!   compared with one step of twice the size from the same state (step doubling in reverse:
+//!   the inputs of the double step fall on the tabulated half-step grid, so a probe costs one
+//!   extra RK4 step and no transcendental call). `|y_{h,h} − y_{2h}|/15` is Richardson's
+//!   estimate of the error of the pair, so `|y_{h,h} − y_{2h}|/30` *measures* the local error
+//!   of each step actually taken; the measurement never changes the solution, and the run
+//!   reports the largest estimate it saw together with the largest ratio of the system's
+//!   stiffness estimate to RK4's real-axis stability limit.
 //! - **Sub-stepped** — every output step is split into `n` equal internal sub-steps. `n` is
 //!   at least `⌈rate·Δt/2⌉` from the system's [`DynamicalSystem::stiffness_rate`] and is
 //!   doubled until the step-doubling estimate (the same step taken with `n` and `2n`
@@ -31,8 +35,9 @@ const RICHARDSON_DIVISOR: f64 = 15.0;
 /// How the fixed-grid RK4 advances each output step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rk4Mode {
-    /// One RK4 step per output step (the seed paper's method). The local error is measured by
-    /// step doubling every `probe_interval` steps and reported, never acted upon.
+    /// One RK4 step per output step (the seed paper's method). The local error of the steps
+    /// taken is measured by (reverse) step doubling every `probe_interval` steps and reported,
+    /// never acted upon.
     Plain {
         /// Measure the local error every this many steps (0 = never).
         probe_interval: u32,
@@ -320,6 +325,10 @@ where
             } else {
                 0
             };
+            let mut until_probe: u32 = 0;
+            // A probed pair in progress: its start state, the inputs at its start and middle,
+            // and its start time.
+            let mut pending: Option<([f64; N], S::Inputs, S::Inputs, f64)> = None;
             for n in 0..n_steps {
                 let t = grid(n);
                 let t1 = grid(n + 1);
@@ -333,15 +342,28 @@ where
                 } else {
                     (sys.inputs(t + 0.5 * h), sys.inputs(t1))
                 };
-                let probe = probe_interval > 0 && n % probe_interval as u64 == 0;
-                if probe {
-                    let mut fine = x;
-                    advance_substeps(sys, t, t1 - t, 2, &mut fine);
-                    let mut coarse = x;
-                    rk4_step(sys, t, t1 - t, &u0, &u1, &u2, &mut coarse);
-                    let e = doubling_estimate(&coarse, &fine);
+                // Probe at n ≡ 0 (mod probe_interval), counted down instead of a 64-bit
+                // division per step.
+                let probe = probe_interval > 0 && until_probe == 0;
+                until_probe = if until_probe == 0 {
+                    probe_interval.saturating_sub(1)
+                } else {
+                    until_probe - 1
+                };
+                let start = x;
+                rk4_step(sys, t, t1 - t, &u0, &u1, &u2, &mut x);
+                if let Some((xs, ua, ub, ts)) = pending.take() {
+                    // Second step of a probed pair: one step of twice the size from the pair's
+                    // start, with the tabulated inputs at its start, middle and end.
+                    let mut doubled = xs;
+                    rk4_step(sys, ts, t1 - ts, &ua, &ub, &u2, &mut doubled);
+                    evals += 4;
+                    // |y_{h,h} − y_{2h}|/15 is the error of the pair; per step taken, half.
+                    let e = 0.5 * doubling_estimate(&doubled, &x);
                     max_err = if max_err.is_nan() { e } else { max_err.max(e) };
-                    if let Some(rate) = sys.stiffness_rate(&x) {
+                } else if probe {
+                    pending = Some((start, u0, u2, t));
+                    if let Some(rate) = sys.stiffness_rate(&start) {
                         let r = rate * h / RK4_REAL_STABILITY_LIMIT;
                         max_ratio = if max_ratio.is_nan() {
                             r
@@ -349,10 +371,6 @@ where
                             max_ratio.max(r)
                         };
                     }
-                    evals += 8;
-                    x = coarse;
-                } else {
-                    rk4_step(sys, t, t1 - t, &u0, &u1, &u2, &mut x);
                 }
                 evals += 4;
                 u0 = u2;
@@ -665,5 +683,51 @@ mod tests {
             "{:?}",
             r.status
         );
+    }
+
+    /// x′ = −x: one RK4 step multiplies by R(h) = 1 − h + h²/2 − h³/6 + h⁴/24, so the probe's
+    /// estimate at the first pair (x₀ = 1, where |x| and hence the error is largest) is exactly
+    /// |R(h)² − R(2h)|/30, and the true local error of a step taken is |R(h) − e^{−h}|.
+    /// Oracles: the closed form (to the rounding of a difference of O(1) states) and
+    /// Richardson's asymptotics: the estimate/true ratio is 1 − O(h), 0.989 at h = 0.1, within
+    /// 2 %. The probe changes nothing: the solution equals a run without probes bit for bit.
+    #[test]
+    fn plain_probe_measures_the_local_error_of_the_steps_taken() {
+        struct Decay;
+        impl DynamicalSystem<1> for Decay {
+            type Inputs = ();
+            fn inputs(&self, _t: f64) {}
+            fn rhs_with(&self, _t: f64, _u: &(), x: &[f64; 1], dx: &mut [f64; 1]) {
+                dx[0] = -x[0];
+            }
+        }
+        let h = 0.1;
+        let r = |h: f64| 1.0 - h + h * h / 2.0 - h * h * h / 6.0 + h.powi(4) / 24.0;
+        let run = |probe_interval| {
+            let cfg = Rk4Config {
+                step: h,
+                mode: Rk4Mode::Plain { probe_interval },
+            };
+            integrate_grid(&Decay, 0.0, [1.0], 20, &cfg, &mut ())
+        };
+        let probed = run(10);
+        let want = (r(h) * r(h) - r(2.0 * h)).abs() / 30.0;
+        // The difference of two O(1) states carries a few ulps of rounding: 4ε/30 absolute.
+        assert!(
+            (probed.max_error_estimate - want).abs() < 4.0 * f64::EPSILON / 30.0,
+            "{} vs {want}",
+            probed.max_error_estimate
+        );
+        let truth = (r(h) - (-h).exp()).abs();
+        let ratio = probed.max_error_estimate / truth;
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "estimate/true local error = {ratio}"
+        );
+        let unprobed = run(0);
+        assert_eq!(probed.x[0].to_bits(), unprobed.x[0].to_bits());
+        assert!(unprobed.max_error_estimate.is_nan());
+        // Two probes (steps 0–1 and 10–11), one extra step each.
+        assert_eq!(probed.rhs_evaluations, 4 * 20 + 2 * 4);
     }
 }

@@ -844,11 +844,13 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
         m
     }
 
+    #[inline]
     fn check_state(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
-        for (index, v) in z.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(StateFault::NonFinite { index });
-            }
+        // Branch-free finiteness test (v·0 is NaN exactly for NaN and ±∞); the scan for the
+        // index runs only when it fails.
+        if z.iter().fold(0.0, |a, &v| a + v * 0.0) != 0.0 {
+            let index = z.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            return Err(StateFault::NonFinite { index });
         }
         let dx = z[index::X_J] - z[index::X_B];
         let dy = z[index::Y_J] - z[index::Y_B];

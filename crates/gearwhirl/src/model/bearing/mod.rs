@@ -55,7 +55,11 @@ impl FilmLaw {
     ///
     /// `long_to_short` converts the long law's native unit 6μR³Lω/C² to F_B; pass
     /// [`long::long_to_short_units`]`(R/L)` = 24R²/L². The short laws ignore it.
-    #[inline]
+    ///
+    /// Always inlined: it is called four times per RK4 step, and inlined into a model's
+    /// right-hand side the `match` on a law fixed for the whole run is a perfectly predicted
+    /// branch (a call per stage cost ~15 % of the W1 workload's instructions).
+    #[inline(always)]
     pub fn force_unit_spin(
         &self,
         x: f64,
