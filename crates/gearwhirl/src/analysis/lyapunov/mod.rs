@@ -85,7 +85,8 @@ mod tests;
 
 pub use benettin::{benettin_flow, benettin_map};
 pub use jacobian::{finite_difference_jacobian, finite_difference_map_jacobian};
-pub use qr::{spectrum_flow, spectrum_map};
+pub(crate) use qr::advance_flow;
+pub use qr::{mle_flow, mle_map, spectrum_flow, spectrum_map};
 
 use crate::integrate::rk4::{Rk4Config, Rk4Mode};
 use crate::integrate::RunStatus;
