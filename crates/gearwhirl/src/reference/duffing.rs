@@ -19,10 +19,12 @@
 //! `E = v²/2 + α x²/2 + β x⁴/4`.
 
 use crate::system::DynamicalSystem;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
 /// The Duffing oscillator's parameters; the type is the system.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Duffing {
     /// Linear damping δ.
     pub delta: f64,

@@ -17,9 +17,11 @@
 //! - Fixed points `x* = (−(1 − b) ± √((1 − b)² + 4a)) / (2a)`, `y* = b x*`.
 
 use crate::system::DiscreteMap;
+use serde::{Deserialize, Serialize};
 
 /// The Hénon map's parameters; the type is the map.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Henon {
     /// Parameter a (strength of the fold).
     pub a: f64,

@@ -23,10 +23,12 @@
 //! - The stroboscopic map at the forcing period is affine with fixed point `x_p(t₀)`.
 
 use crate::system::DynamicalSystem;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
 /// The forced linear oscillator's parameters; the type is the system.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ForcedLinearOscillator {
     /// Damping ratio ζ (≥ 0 for a stable oscillator).
     pub damping_ratio: f64,
@@ -36,6 +38,19 @@ pub struct ForcedLinearOscillator {
     pub force_amplitude: f64,
     /// Forcing angular frequency Ω.
     pub forcing_frequency: f64,
+}
+
+impl Default for ForcedLinearOscillator {
+    /// ζ = 0.05, ω_n = 1, F = 1, Ω = 1.3: lightly damped, forced above resonance (the
+    /// preset's default; the stroboscopic section is the single point `steady_state(0)`).
+    fn default() -> Self {
+        ForcedLinearOscillator {
+            damping_ratio: 0.05,
+            natural_frequency: 1.0,
+            force_amplitude: 1.0,
+            forcing_frequency: 1.3,
+        }
+    }
 }
 
 impl ForcedLinearOscillator {

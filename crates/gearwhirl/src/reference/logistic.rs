@@ -16,9 +16,11 @@
 //! - Fixed point `x* = 1 − 1/r` with multiplier `2 − r`.
 
 use crate::system::DiscreteMap;
+use serde::{Deserialize, Serialize};
 
 /// The logistic map's parameter; the type is the map.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Logistic {
     /// Growth rate r (0 ≤ r ≤ 4 keeps [0, 1] invariant).
     pub r: f64,

@@ -18,9 +18,11 @@
 //! - Equilibria: the origin and `C± = (±√(β(ρ−1)), ±√(β(ρ−1)), ρ − 1)`.
 
 use crate::system::DynamicalSystem;
+use serde::{Deserialize, Serialize};
 
 /// The Lorenz system's parameters; the type is the system.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Lorenz {
     /// Prandtl number σ.
     pub sigma: f64,

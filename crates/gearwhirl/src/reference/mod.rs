@@ -20,13 +20,16 @@ pub mod henon;
 pub mod linear_oscillator;
 pub mod logistic;
 pub mod lorenz;
+pub mod preset;
 pub mod rossler;
+pub mod run;
 
 pub use duffing::Duffing;
 pub use henon::Henon;
 pub use linear_oscillator::ForcedLinearOscillator;
 pub use logistic::Logistic;
 pub use lorenz::Lorenz;
+pub use preset::{ReferenceSource, ReferenceStudy, REFERENCE_PRESETS};
 pub use rossler::Rossler;
 
 /// Helpers shared by the reference systems' tests.

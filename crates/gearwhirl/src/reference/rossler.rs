@@ -17,9 +17,11 @@
 //!   average along the attractor.
 
 use crate::system::DynamicalSystem;
+use serde::{Deserialize, Serialize};
 
 /// The Rössler system's parameters; the type is the system.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Rossler {
     /// Parameter a (growth in y).
     pub a: f64,

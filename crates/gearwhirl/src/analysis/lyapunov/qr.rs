@@ -306,7 +306,29 @@ struct FlowRun<const K: usize> {
 /// The kernel: advances the state and the `K` tangent vectors `y` by `transient_intervals +
 /// measured_intervals` intervals of `reorthonormalisation_interval` RK4 steps, checks the
 /// state and re-orthonormalises after every interval, and accumulates the measured ones.
+/// Monomorphised on the Jacobian source, so that the choice is not a branch in the loop.
 fn tangent_flow<S, const N: usize, const K: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    step: f64,
+    settings: &QrSettings,
+    y: Vectors<N, K>,
+) -> Result<FlowRun<K>, LyapunovError>
+where
+    S: DynamicalSystem<N>,
+{
+    match settings.jacobian {
+        JacobianSource::Analytic => {
+            tangent_flow_with::<S, N, K, true>(sys, t0, x0, step, settings, y)
+        }
+        JacobianSource::FiniteDifference => {
+            tangent_flow_with::<S, N, K, false>(sys, t0, x0, step, settings, y)
+        }
+    }
+}
+
+fn tangent_flow_with<S, const N: usize, const K: usize, const ANALYTIC: bool>(
     sys: &S,
     t0: f64,
     x0: [f64; N],
@@ -324,7 +346,11 @@ where
     let h = step;
     let k = settings.reorthonormalisation_interval as u64;
     let total = settings.transient_intervals + settings.measured_intervals;
-    let source = settings.jacobian;
+    let source = if ANALYTIC {
+        JacobianSource::Analytic
+    } else {
+        JacobianSource::FiniteDifference
+    };
     let mut x = x0;
     let mut r = [0.0; K];
     let mut counts = JacobianCounts::default();
