@@ -172,6 +172,9 @@ pub(crate) fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec
 
 /// `gearwhirl simulate`.
 pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
+    if crate::reference::selected(args)? {
+        return crate::reference::simulate(args);
+    }
     let (study, text) = load(args)?;
     with_model!(study, simulate_with(args, &study, &text))
 }
@@ -972,6 +975,9 @@ fn orbits<M: RotorModel<N>, const N: usize>(
 /// `integration.recorded_revolutions` after `transient_revolutions`), and with `--spectrum` the
 /// QR spectrum (re-orthonormalised ten times per revolution, finite-difference Jacobian).
 pub fn lyapunov(args: &StudyArgs, spectrum: bool, separation: f64) -> Result<ExitCode, Failure> {
+    if crate::reference::selected(args)? {
+        return crate::reference::lyapunov(args, spectrum);
+    }
     let (study, text) = load(args)?;
     if !(separation.is_finite() && separation > 0.0 && separation < 1.0) {
         return Err(Failure::Input(format!(

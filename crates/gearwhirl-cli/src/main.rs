@@ -7,6 +7,7 @@ mod commands;
 mod figures;
 mod output;
 mod progress;
+mod reference;
 mod series;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -26,7 +27,9 @@ struct Cli {
 pub struct StudyArgs {
     /// Study file (TOML). Without it, `--preset` (default `water-gear-rotor`) is used.
     pub study: Option<PathBuf>,
-    /// Preset to start from when no study file is given.
+    /// Preset to start from when no study file is given: `water-gear-rotor`, or a reference
+    /// system with known answers (`lorenz`, `rossler`, `henon`, `logistic`, `duffing`,
+    /// `linear-oscillator`; see `gearwhirl keys --preset NAME`).
     #[arg(long)]
     pub preset: Option<String>,
     /// Override a study key, e.g. `--set model.speed_ratio=0.5` (repeatable).
@@ -175,8 +178,12 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
-    /// List every study-file key with its default value.
-    Keys,
+    /// List every study-file key with its default value (of the rotor, or of `--preset NAME`).
+    Keys {
+        /// A preset whose keys to list (default: the rotor preset).
+        #[arg(long)]
+        preset: Option<String>,
+    },
 }
 
 /// A CLI failure: bad input (exit 2) or a failed computation (exit 1).
@@ -257,7 +264,7 @@ fn main() -> ExitCode {
             series::embed(&study, &d, max_dimension, data.delay)
         }
         Command::Map { study, resume } => commands::map(&study, resume),
-        Command::Keys => commands::keys(),
+        Command::Keys { preset } => reference::keys(preset.as_deref()),
     };
     match result {
         Ok(code) => code,

@@ -67,6 +67,9 @@ fn series_of(
             .unwrap_or_else(|| "series".into());
         Ok(vec![(name, v, dt, unit)])
     } else {
+        if crate::reference::selected(args)? {
+            return crate::reference::series(args, d.column);
+        }
         if d.column.is_some() {
             return Err(Failure::Input("--column needs --data".into()));
         }
@@ -108,9 +111,9 @@ pub fn embed(
     max_dimension: usize,
     delay: Option<usize>,
 ) -> Result<ExitCode, Failure> {
-    if d.data.is_none() {
+    if d.data.is_none() && !crate::reference::selected(args)? {
         return Err(Failure::Input(
-            "`embed` needs --data FILE (and --column NAME)".into(),
+            "`embed` needs --data FILE (and --column NAME), or a reference --preset".into(),
         ));
     }
     let mut out = Vec::new();
