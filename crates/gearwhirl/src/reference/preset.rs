@@ -1434,7 +1434,8 @@ mod tests {
     /// Bad input names the key, the value and the allowed range.
     #[test]
     fn bad_inputs_name_the_key_and_the_range() {
-        let cases: [(&str, &[(&str, &str)], &[&str]); 14] = [
+        type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], &'a [&'a str]);
+        let cases: [Case; 14] = [
             (
                 "lorenz",
                 &[("parameters.sigmaa", "1")],

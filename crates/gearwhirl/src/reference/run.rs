@@ -595,3 +595,216 @@ impl ReferenceStudy {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::preset::ReferenceSource;
+
+    fn study(preset: &str, sets: &[(&str, &str)]) -> ReferenceStudy {
+        let sets: Vec<(String, String)> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        ReferenceStudy::load(ReferenceSource::Preset(preset), &sets).unwrap()
+    }
+
+    fn rel(got: f64, want: f64) -> f64 {
+        ((got - want) / want).abs()
+    }
+
+    /// Oracle: reference-values §1, Lorenz λ = (0.9056, 0, −14.5723) (Sprott) and the exact
+    /// Σλ = −(σ + 1 + β). RK4 at Δt = 0.002 (10⁶ steps, T = 2 000, ~0.2 s): λ₁ within 1 % (the
+    /// finite-T scatter is ~0.1–0.4 % here), |λ₂| < 0.01, Σλ to 1e-6 relative (RK4's
+    /// determinant error at this step is ~1e-8 relative: it falls like Δt⁴ from 7.5e-6 at
+    /// Δt = 0.01). Both estimators run on the same trajectory.
+    #[test]
+    fn lorenz_preset_matches_sprott_and_the_divergence() {
+        const LAMBDA1_REL: f64 = 0.01;
+        const LAMBDA2_ABS: f64 = 0.01;
+        const SUM_REL: f64 = 1e-6;
+        let s = study(
+            "lorenz",
+            &[
+                ("integration.time_step", "0.002"),
+                ("integration.duration", "2000"),
+            ],
+        );
+        let sp = s.lyapunov(true).unwrap();
+        let spec = sp.spectrum.as_ref().unwrap();
+        let l = &spec.exponents;
+        let known = sp.known.exponents.as_ref().unwrap();
+        let sum = sp.known.sum.unwrap();
+        eprintln!(
+            "lorenz preset: {spec}; sum rel err {:.3e}",
+            rel(spec.sum, sum)
+        );
+        assert!(rel(l[0], known[0]) < LAMBDA1_REL, "{l:?}");
+        assert!(l[1].abs() < LAMBDA2_ABS, "{l:?}");
+        assert!(rel(spec.sum, sum) < SUM_REL, "{} vs {sum}", spec.sum);
+        assert_eq!(sp.mle, l[0]);
+        assert_eq!(sp.unit, "1/t (per unit time)");
+        let m = s.lyapunov(false).unwrap();
+        eprintln!("lorenz preset MLE: {}", m.estimate.as_ref().unwrap());
+        assert!(rel(m.mle, known[0]) < LAMBDA1_REL, "{}", m.mle);
+        assert_eq!(m.transient, 1000 * 5);
+        assert_eq!(m.measured, 1_000_000);
+    }
+
+    /// Oracle: the tangent-vector MLE and the QR λ₁ follow the same state trajectory and
+    /// differ only by their initial vectors ((1,1,1)/√3 against e₁), whose alignment adds
+    /// O(1)/T: W8's settings (Δt = 0.01, T = 10⁴) give 0.905545 and 0.905500; 1e-4.
+    #[test]
+    fn tangent_vector_mle_equals_qr_lambda1_on_the_same_trajectory() {
+        const SAME_TRAJECTORY_ABS: f64 = 1e-4;
+        let s = study("lorenz", &[("integration.duration", "10000")]);
+        let a = s.lyapunov(false).unwrap().mle;
+        let b = s.lyapunov(true).unwrap().mle;
+        eprintln!("W8: tangent vector {a:.12}, QR {b:.12}");
+        assert!((a - b).abs() < SAME_TRAJECTORY_ABS);
+    }
+
+    /// Oracle: reference-values §1, Hénon λ = (0.41922, −1.62319) (Sprott) within 1 % (10⁶
+    /// iterations scatter by ~1e-3), and Σλ = ln b exactly: ln|det J| of every factor is
+    /// ln 0.3, so only the rounding of the norms and logarithms remains (~1e-13): 1e-10
+    /// relative. Per iteration.
+    #[test]
+    fn henon_preset_spectrum_and_exact_sum() {
+        const LAMBDA_REL: f64 = 0.01;
+        const SUM_REL: f64 = 1e-10;
+        let s = study("henon", &[("integration.iterations", "1000000")]);
+        let r = s.lyapunov(true).unwrap();
+        let spec = r.spectrum.as_ref().unwrap();
+        let known = r.known.exponents.as_ref().unwrap();
+        eprintln!("henon preset: {spec}");
+        for k in 0..2 {
+            assert!(rel(spec.exponents[k], known[k]) < LAMBDA_REL, "{spec}");
+        }
+        assert!(
+            rel(spec.sum, r.known.sum.unwrap()) < SUM_REL,
+            "{}",
+            spec.sum
+        );
+        assert_eq!(r.unit, "per iteration");
+        let m = s.lyapunov(false).unwrap();
+        assert!(rel(m.mle, known[0]) < LAMBDA_REL, "{}", m.mle);
+    }
+
+    /// Oracle: reference-values §1, the logistic map at r = 4 has λ = ln 2 (analytic); 10⁶
+    /// iterations scatter by ~1e-3 relative: 1 %. Both estimators.
+    #[test]
+    fn logistic_preset_is_ln2() {
+        const LN2_REL: f64 = 0.01;
+        let s = study("logistic", &[("integration.iterations", "1000000")]);
+        for spectrum in [false, true] {
+            let r = s.lyapunov(spectrum).unwrap();
+            eprintln!("logistic preset (spectrum {spectrum}): {}", r.mle);
+            assert!(rel(r.mle, LN_2) < LN2_REL, "{}", r.mle);
+            assert_eq!(r.known.exponents.as_deref(), Some(&[LN_2][..]));
+        }
+    }
+
+    /// Oracle: reference-values §5, the stroboscopic section of a damped forced linear
+    /// oscillator is the single point `steady_state(0)` (closed form). After 100 periods of
+    /// transient (decay e^{−ζω_n·100·2π/Ω} ≈ 3e-11) every point is that point up to RK4's
+    /// steady-state error, O((ΩΔt)⁴): 3.8e-7 measured at 100 steps per period, so ~1.5e-9 at
+    /// 400: 1e-8. Also: exactly one point per period, at t = (T + k)P.
+    #[test]
+    fn linear_oscillator_section_is_the_steady_state_phasor() {
+        const FIXED_POINT_TOL: f64 = 1e-8;
+        let s = study(
+            "linear-oscillator",
+            &[
+                ("integration.steps_per_period", "400"),
+                ("integration.periods", "20"),
+            ],
+        );
+        let r = s.simulate(&[0, 1], true).unwrap();
+        assert!(r.status.is_ok(), "{}", r.status);
+        let sec = r.section.unwrap();
+        let exact = sec.exact_fixed_point.clone().unwrap();
+        let ReferenceSystem::LinearOscillator(o) = s.system else {
+            unreachable!()
+        };
+        assert_eq!(exact, o.steady_state(0.0).to_vec());
+        assert_eq!(sec.times.len(), 20);
+        let period = std::f64::consts::TAU / o.forcing_frequency;
+        for (k, (t, p)) in sec.times.iter().zip(sec.points.chunks(2)).enumerate() {
+            assert!((t - (100 + k + 1) as f64 * period).abs() < 1e-9 * t);
+            for i in 0..2 {
+                assert!(
+                    (p[i] - exact[i]).abs() < FIXED_POINT_TOL,
+                    "{p:?} vs {exact:?}"
+                );
+            }
+        }
+        assert_eq!(r.samples.len(), 2 * (20 * 400 + 1));
+    }
+
+    /// Oracle: the exact exponents of the linear oscillator, −ζω_n twice (underdamped), and
+    /// their sum −2ζω_n; T ≈ 4 800 measures them to ~1e-5 (the oscillating part of ln|v|
+    /// averages out like 1/T): 1e-3, as the module's linear-oscillator test.
+    #[test]
+    fn linear_oscillator_exponents_are_exact() {
+        const EXPONENT_ABS: f64 = 1e-3;
+        let s = study("linear-oscillator", &[]);
+        let r = s.lyapunov(true).unwrap();
+        let known = r.known.exponents.clone().unwrap();
+        assert_eq!(known, vec![-0.05, -0.05]);
+        let spec = r.spectrum.unwrap();
+        for k in 0..2 {
+            assert!(
+                (spec.exponents[k] - known[k]).abs() < EXPONENT_ABS,
+                "{spec}"
+            );
+        }
+        let m = s.lyapunov(false).unwrap();
+        assert!((m.mle - known[0]).abs() < EXPONENT_ABS, "{}", m.mle);
+    }
+
+    /// Oracle: reference-values §1, Ueda's Duffing Σλ = −δ = −0.05 exactly (constant
+    /// divergence of the 2-D forced flow). At 600 steps per period RK4's determinant error is
+    /// ≤ 2e-7 per unit time (see the module test `ueda_duffing_sum_is_minus_delta`): 1e-6.
+    #[test]
+    fn ueda_preset_sum_is_minus_delta() {
+        const SUM_ABS: f64 = 1e-6;
+        let s = study(
+            "duffing",
+            &[
+                ("integration.steps_per_period", "600"),
+                ("integration.periods", "300"),
+            ],
+        );
+        let r = s.lyapunov(true).unwrap();
+        let spec = r.spectrum.unwrap();
+        eprintln!("ueda preset: {spec}");
+        assert!(
+            (spec.sum - r.known.sum.unwrap()).abs() < SUM_ABS,
+            "{}",
+            spec.sum
+        );
+    }
+
+    /// Oracle: the definitions. The Lorenz hyperplane section lies on its plane z = ρ − 1
+    /// (DOPRI5 event location, 1e-9 at rtol 1e-9) and is crossed falling (ż < 0 there);
+    /// a too large step diverges and is reported, not returned as numbers.
+    #[test]
+    fn lorenz_section_lies_on_its_plane_and_divergence_is_reported() {
+        const ON_PLANE: f64 = 1e-9;
+        let s = study("lorenz", &[("integration.duration", "50")]);
+        let r = s.simulate(&[0, 1, 2], true).unwrap();
+        let sec = r.section.unwrap();
+        assert!(sec.status.is_ok() && !sec.times.is_empty());
+        let sys = Lorenz::default();
+        for p in sec.points.chunks(3) {
+            assert!((p[2] - 27.0).abs() < ON_PLANE, "{p:?}");
+            let mut dx = [0.0; 3];
+            sys.rhs(0.0, &[p[0], p[1], p[2]], &mut dx);
+            assert!(dx[2] < 0.0);
+        }
+        let bad = study("lorenz", &[("integration.time_step", "0.5")]);
+        let r = bad.simulate(&[0, 1, 2], true).unwrap();
+        assert_eq!(r.status.label(), "diverged");
+        assert!(r.section.is_none());
+    }
+}

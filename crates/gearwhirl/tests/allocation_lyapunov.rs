@@ -1,0 +1,84 @@
+#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`.
+//! The tangent-dynamics kernels (QR spectrum, tangent-vector MLE) allocate nothing per step:
+//! with the same number of convergence records, a run 10× longer makes exactly as many
+//! allocations.
+
+use gearwhirl::analysis::lyapunov::{
+    mle_flow, mle_map, spectrum_flow, spectrum_map, JacobianSource, QrSettings, TimeBase,
+};
+use gearwhirl::reference::{Henon, Lorenz};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Settings with `measured` intervals and always 10 convergence records.
+fn settings(measured: u64, jacobian: JacobianSource) -> QrSettings {
+    QrSettings {
+        reorthonormalisation_interval: 1,
+        transient_intervals: 100,
+        measured_intervals: measured,
+        jacobian,
+        record_every: measured / 10,
+        time_base: TimeBase::UnitTime,
+    }
+}
+
+fn count(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    f();
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+/// Oracle: 10⁴ and 10⁵ measured steps (iterations) with 10 records each make exactly the same
+/// number of allocations (the result's strings and vectors), for the flow and map kernels,
+/// spectrum and MLE, analytic and finite-difference Jacobians. Tolerance: equality.
+#[test]
+fn tangent_kernels_allocate_nothing_per_step() {
+    // The test harness may run other tests' threads; this binary holds only this test.
+    let x0 = [1.0, 1.0, 1.0];
+    for jacobian in [JacobianSource::Analytic, JacobianSource::FiniteDifference] {
+        let runs = |m: u64| {
+            let s = settings(m, jacobian);
+            [
+                count(|| {
+                    spectrum_flow(&Lorenz::default(), 0.0, x0, 0.01, &s).unwrap();
+                }),
+                count(|| {
+                    mle_flow(&Lorenz::default(), 0.0, x0, 0.01, &s).unwrap();
+                }),
+                count(|| {
+                    spectrum_map(&Henon::default(), [0.1, 0.1], &s).unwrap();
+                }),
+                count(|| {
+                    mle_map(&Henon::default(), [0.1, 0.1], &s).unwrap();
+                }),
+            ]
+        };
+        let short = runs(10_000);
+        let long = runs(100_000);
+        assert_eq!(
+            short, long,
+            "{jacobian:?}: allocations grow with the run length"
+        );
+    }
+}
