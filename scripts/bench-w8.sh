@@ -3,8 +3,9 @@
 # the state alone, T = 10^4, tangent vectors renormalised every step), the largest exponent (one
 # tangent vector) and the spectrum (QR), in C (gcc -O3 -march=native) and with
 # `gearwhirl lyapunov --preset lorenz [--spectrum]`, whole process. Runs C and gearwhirl
-# interleaved, N times each, and prints the median wall and user times, their ratios and the
-# exponents of both.
+# interleaved, N times each, and prints the median wall (ns clock) and user (/usr/bin/time) times,
+# their ratios and the exponents of both. The median of a loaded machine is still noisy: note
+# the uptime it prints.
 #
 # The stock C build contracts multiply-adds into FMA instructions, so its trajectory differs from
 # ours at rounding level and, the flow being chaotic, its exponents agree with ours only to the
@@ -32,10 +33,16 @@ for mode in mle spectrum; do
   flag=(); [ "$mode" = spectrum ] && flag=(--spectrum)
   cw=(); cu=(); gwall=(); guser=()
   for _ in $(seq "$n"); do
+    # Wall time to the nanosecond from `date` around the process; user time from /usr/bin/time
+    # (10 ms resolution).
+    a=$(date +%s%N)
     /usr/bin/time -f "%e %U" -o "$tmp/t" "$tmp/lorenz_lyap" "$mode" > "$tmp/c.txt"
-    read -r w u < "$tmp/t"; cw+=("$w"); cu+=("$u")
+    b=$(date +%s%N); read -r _ u < "$tmp/t"
+    cw+=("$(python3 -c "print(($b-$a)/1e9)")"); cu+=("$u")
+    a=$(date +%s%N)
     /usr/bin/time -f "%e %U" -o "$tmp/t" "$gw" lyapunov "${flag[@]}" "${keys[@]}" > "$tmp/g.json"
-    read -r w u < "$tmp/t"; gwall+=("$w"); guser+=("$u")
+    b=$(date +%s%N); read -r _ u < "$tmp/t"
+    gwall+=("$(python3 -c "print(($b-$a)/1e9)")"); guser+=("$u")
   done
   "$tmp/lorenz_lyap17" "$mode" > "$tmp/c17.txt"
   mcw=$(median "${cw[@]}"); mcu=$(median "${cu[@]}"); mgw=$(median "${gwall[@]}"); mgu=$(median "${guser[@]}")
