@@ -47,10 +47,18 @@ pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 Failure::Input(format!("cannot read study file {}: {e}", path.display()))
             })?;
+            if let Some(p) = gearwhirl::reference::preset::preset_of_toml(&text)
+                .filter(|p| gearwhirl::reference::preset::is_reference_preset(p))
+            {
+                return Err(crate::reference::rotor_only(&p));
+            }
             RawStudy::from_toml(&text, &path.display().to_string())?
         }
         (None, preset) => {
             let name = preset.as_deref().unwrap_or(PRESETS[0]);
+            if gearwhirl::reference::preset::is_reference_preset(name) {
+                return Err(crate::reference::rotor_only(name));
+            }
             if !PRESETS.contains(&name) {
                 return Err(Failure::Input(format!(
                     "--preset `{name}` is unknown; known presets: {}",

@@ -52,7 +52,8 @@ pub struct DataOpts {
     /// A series file: CSV with a header row, or NPY (1-D, or 2-D with --column as an index).
     #[arg(long)]
     pub data: Option<PathBuf>,
-    /// The column: a CSV header name (or index), or a 2-D NPY column index.
+    /// The column: a CSV header name (or index), or a 2-D NPY column index; with a reference
+    /// `--preset`, a state name (overrides `analysis.signal`).
     #[arg(long)]
     pub column: Option<String>,
     /// Embedding dimension m (default 4).
@@ -130,10 +131,12 @@ enum Command {
     },
     /// Largest Lyapunov exponent of a model (two-trajectory Benettin), and with --spectrum the
     /// full spectrum (QR of the tangent dynamics). Exponents per unit τ and per revolution.
+    /// With a reference --preset: one tangent vector (or the QR spectrum), per unit time or per
+    /// iteration, next to the known answer.
     Lyapunov {
         #[command(flatten)]
         study: StudyArgs,
-        /// Also compute the full spectrum (QR method, finite-difference Jacobian).
+        /// Also compute the full spectrum (QR method; finite-difference Jacobian for the rotor).
         #[arg(long)]
         spectrum: bool,
         /// Initial separation of the two Benettin trajectories (units of C).
@@ -149,7 +152,7 @@ enum Command {
         method: DataMethod,
     },
     /// Correlation dimension D₂ (Grassberger–Procaccia) of a series, or of x_b, x_g, x_r of
-    /// a simulated model.
+    /// a simulated model, or of `analysis.signal` of a reference preset.
     Dimension {
         #[command(flatten)]
         study: StudyArgs,
@@ -160,7 +163,7 @@ enum Command {
         theiler: Option<usize>,
     },
     /// Delay (autocorrelation, mutual information) and embedding dimension (false nearest
-    /// neighbours) suggestions for a series.
+    /// neighbours) suggestions for a series, or for `analysis.signal` of a reference preset.
     Embed {
         #[command(flatten)]
         study: StudyArgs,

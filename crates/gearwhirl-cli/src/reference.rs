@@ -40,6 +40,15 @@ pub fn selected(args: &StudyArgs) -> Result<bool, Failure> {
     }
 }
 
+/// The error of a rotor-only command (`bifurcation`, `run`, `map`) given a reference preset.
+pub fn rotor_only(name: &str) -> Failure {
+    Failure::Input(format!(
+        "preset `{name}` is a reference system: it works with simulate, lyapunov, dimension, \
+         embed and keys; this command needs the preset {}",
+        gearwhirl::config::PRESETS.join(", ")
+    ))
+}
+
 /// The validated reference study of the arguments.
 pub fn load(args: &StudyArgs) -> Result<ReferenceStudy, Failure> {
     if args.threads == Some(0) {

@@ -462,3 +462,53 @@ fn keys_per_preset_and_the_lorenz_section() {
 fn remove(dir: &Path) {
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// The rotor-only commands (`bifurcation`, `run`, `map`) refuse a reference preset (or a study
+/// file naming one) with exit 2 and say which commands take it; the example study file
+/// `examples/reference-lorenz-w8.toml` stays valid (run here with a short duration) and is the
+/// W8 setting.
+#[test]
+fn rotor_commands_refuse_reference_presets_and_the_example_file_runs() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/reference-lorenz-w8.toml"
+    );
+    for args in [
+        vec![
+            "bifurcation",
+            "--preset",
+            "henon",
+            "--param",
+            "s",
+            "--from",
+            "1",
+            "--to",
+            "2",
+            "--steps",
+            "3",
+        ],
+        vec!["run", example],
+        vec!["map", example],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("reference system") && err.contains("lyapunov"),
+            "{err}"
+        );
+    }
+    let keys = keys_of(&["keys", "--preset", "lorenz"]);
+    assert!(keys.contains("duration = 1000.0"));
+    let d = json_of(&[
+        "lyapunov",
+        example,
+        "--set",
+        "integration.duration=10",
+        "--json",
+    ]);
+    assert_eq!(d["clock"]["time_step"].as_f64(), Some(0.01));
+    assert_eq!(d["clock"]["transient_steps"], 1000);
+    assert_eq!(d["clock"]["steps"], 1000);
+    assert_eq!(d["renormalisation_interval"], 1);
+}
