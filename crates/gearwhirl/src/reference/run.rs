@@ -564,12 +564,13 @@ impl ReferenceStudy {
     ) -> Result<ReferenceTrajectory, InputError> {
         let samples = self.clock.measured() / self.series_every + 1;
         if samples.saturating_mul(components.len() as u64) > MAX_RECORDED_VALUES {
-            return Err(InputError::range(
+            return Err(InputError::invalid(
                 self.clock.measured_key(),
-                self.clock.measured(),
                 format!(
-                    "at most {MAX_RECORDED_VALUES} recorded values ({samples} samples × {} \
-                     components asked); raise output.series_every",
+                    "{} steps would record {samples} samples × {} components, more than the \
+                     {MAX_RECORDED_VALUES} values allowed in memory; raise output.series_every \
+                     or shorten the run",
+                    self.clock.measured(),
                     components.len()
                 ),
             ));
