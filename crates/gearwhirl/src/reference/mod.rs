@@ -14,6 +14,23 @@
 //! | [`Logistic`] | map | 1 | λ(r = 4) = ln 2; period doublings |
 //!
 //! All of them provide analytic Jacobians.
+//!
+//! They are also presets of study files and the command line ([`preset`]: keys, parsing,
+//! validation; [`run`]: trajectories with sections, Lyapunov exponents next to the known
+//! answer, and the series the time-series estimators analyse):
+//!
+//! ```
+//! use gearwhirl::reference::{ReferenceSource, ReferenceStudy};
+//!
+//! let sets = [("integration.iterations".to_string(), "100000".to_string())];
+//! let study = ReferenceStudy::load(ReferenceSource::Preset("henon"), &sets).unwrap();
+//! let l = study.lyapunov(true).unwrap();
+//! let spectrum = l.spectrum.as_ref().unwrap();
+//! assert!((spectrum.exponents[0] - 0.41922).abs() < 0.01);
+//! // The exact constraint: Σλ = ln b.
+//! assert!((spectrum.sum - l.known.sum.unwrap()).abs() < 1e-10);
+//! assert_eq!(l.unit, "per iteration");
+//! ```
 
 pub mod duffing;
 pub mod henon;

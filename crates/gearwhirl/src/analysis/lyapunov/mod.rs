@@ -1,7 +1,7 @@
 //! Lyapunov exponents from the equations of motion.
 //!
-//! Two estimators, each for flows ([`DynamicalSystem`](crate::system::DynamicalSystem)) and maps
-//! ([`DiscreteMap`](crate::system::DiscreteMap)):
+//! Three estimators, each for flows ([`DynamicalSystem`](crate::system::DynamicalSystem)) and
+//! maps ([`DiscreteMap`](crate::system::DiscreteMap)):
 //!
 //! - **Largest exponent by two-trajectory renormalisation** (Benettin et al. 1980):
 //!   [`benettin_flow`], [`benettin_map`]. A reference and a perturbed trajectory, `d₀` apart,
@@ -26,6 +26,15 @@
 //!   tangent vectors are multiplied by the map Jacobian. Every `reorthonormalisation_interval`
 //!   steps the tangent vectors are re-orthonormalised by modified Gram–Schmidt (two passes,
 //!   "twice is enough") and `ln Rₖₖ` accumulated.
+//! - **Largest exponent by one tangent vector**: [`mle_flow`], [`mle_map`]. The same kernel
+//!   with a single tangent vector, renormalised to unit length (the `d₀ → 0` limit of the
+//!   two-trajectory method): about half the cost of a 3-state spectrum (W8), for smooth
+//!   systems with a Jacobian (the reference systems; the W8 workload's method).
+//!
+//! The tangent kernel is generic over the number of vectors and monomorphised on the Jacobian
+//! source; it takes the constant step `h` (the inputs on the clock `t₀ + n·h`), so its state
+//! arithmetic is that of the plain-C W8 yardstick bit for bit, and it folds the norms into
+//! running products, taking one logarithm per ~10³ steps.
 //!
 //! The Jacobian is chosen by [`JacobianSource`]: [`JacobianSource::Analytic`] uses the
 //! system's own `jacobian` wherever it returns `true` and falls back to central finite

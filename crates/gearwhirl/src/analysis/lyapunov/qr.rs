@@ -540,7 +540,7 @@ fn tangent_vector_settings(settings: &QrSettings) -> BenettinSettings {
 ///
 /// This is the `K = 1` case of the QR method: it needs a Jacobian (analytic, or the central
 /// finite-difference fallback of [`JacobianSource`]) and assumes a smooth right-hand side, so
-/// for the non-smooth rotor models use [`super::benettin_flow`]. It costs about a third of
+/// for the non-smooth rotor models use [`super::benettin_flow`]. It costs about half
 /// the spectrum of a 3-state system. In the result, `settings.initial_separation` is 1 (the
 /// unit tangent vector) and `integrator` reports the plain fixed step.
 pub fn mle_flow<S, const N: usize>(
