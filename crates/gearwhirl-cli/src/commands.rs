@@ -47,10 +47,18 @@ pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 Failure::Input(format!("cannot read study file {}: {e}", path.display()))
             })?;
+            if let Some(p) = gearwhirl::reference::preset::preset_of_toml(&text)
+                .filter(|p| gearwhirl::reference::preset::is_reference_preset(p))
+            {
+                return Err(crate::reference::rotor_only(&p));
+            }
             RawStudy::from_toml(&text, &path.display().to_string())?
         }
         (None, preset) => {
             let name = preset.as_deref().unwrap_or(PRESETS[0]);
+            if gearwhirl::reference::preset::is_reference_preset(name) {
+                return Err(crate::reference::rotor_only(name));
+            }
             if !PRESETS.contains(&name) {
                 return Err(Failure::Input(format!(
                     "--preset `{name}` is unknown; known presets: {}",
@@ -172,6 +180,9 @@ pub(crate) fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec
 
 /// `gearwhirl simulate`.
 pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
+    if crate::reference::selected(args)? {
+        return crate::reference::simulate(args);
+    }
     let (study, text) = load(args)?;
     with_model!(study, simulate_with(args, &study, &text))
 }
@@ -1013,6 +1024,9 @@ fn orbits<M: RotorModel<N>, const N: usize>(
 /// `integration.recorded_revolutions` after `transient_revolutions`), and with `--spectrum` the
 /// QR spectrum (re-orthonormalised ten times per revolution, finite-difference Jacobian).
 pub fn lyapunov(args: &StudyArgs, spectrum: bool, separation: f64) -> Result<ExitCode, Failure> {
+    if crate::reference::selected(args)? {
+        return crate::reference::lyapunov(args, spectrum);
+    }
     let (study, text) = load(args)?;
     if !(separation.is_finite() && separation > 0.0 && separation < 1.0) {
         return Err(Failure::Input(format!(

@@ -7,6 +7,7 @@ mod commands;
 mod figures;
 mod output;
 mod progress;
+mod reference;
 mod series;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -26,7 +27,9 @@ struct Cli {
 pub struct StudyArgs {
     /// Study file (TOML). Without it, `--preset` (default `water-gear-rotor`) is used.
     pub study: Option<PathBuf>,
-    /// Preset to start from when no study file is given.
+    /// Preset to start from when no study file is given: `water-gear-rotor`, or a reference
+    /// system with known answers (`lorenz`, `rossler`, `henon`, `logistic`, `duffing`,
+    /// `linear-oscillator`; see `gearwhirl keys --preset NAME`).
     #[arg(long)]
     pub preset: Option<String>,
     /// Override a study key, e.g. `--set model.speed_ratio=0.5` (repeatable).
@@ -49,7 +52,8 @@ pub struct DataOpts {
     /// A series file: CSV with a header row, or NPY (1-D, or 2-D with --column as an index).
     #[arg(long)]
     pub data: Option<PathBuf>,
-    /// The column: a CSV header name (or index), or a 2-D NPY column index.
+    /// The column: a CSV header name (or index), or a 2-D NPY column index; with a reference
+    /// `--preset`, a state name (overrides `analysis.signal`).
     #[arg(long)]
     pub column: Option<String>,
     /// Embedding dimension m (default 4).
@@ -127,10 +131,12 @@ enum Command {
     },
     /// Largest Lyapunov exponent of a model (two-trajectory Benettin), and with --spectrum the
     /// full spectrum (QR of the tangent dynamics). Exponents per unit τ and per revolution.
+    /// With a reference --preset: one tangent vector (or the QR spectrum), per unit time or per
+    /// iteration, next to the known answer.
     Lyapunov {
         #[command(flatten)]
         study: StudyArgs,
-        /// Also compute the full spectrum (QR method, finite-difference Jacobian).
+        /// Also compute the full spectrum (QR method; finite-difference Jacobian for the rotor).
         #[arg(long)]
         spectrum: bool,
         /// Initial separation of the two Benettin trajectories (units of C).
@@ -146,7 +152,7 @@ enum Command {
         method: DataMethod,
     },
     /// Correlation dimension D₂ (Grassberger–Procaccia) of a series, or of x_b, x_g, x_r of
-    /// a simulated model.
+    /// a simulated model, or of `analysis.signal` of a reference preset.
     Dimension {
         #[command(flatten)]
         study: StudyArgs,
@@ -157,7 +163,7 @@ enum Command {
         theiler: Option<usize>,
     },
     /// Delay (autocorrelation, mutual information) and embedding dimension (false nearest
-    /// neighbours) suggestions for a series.
+    /// neighbours) suggestions for a series, or for `analysis.signal` of a reference preset.
     Embed {
         #[command(flatten)]
         study: StudyArgs,
@@ -175,8 +181,12 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
-    /// List every study-file key with its default value.
-    Keys,
+    /// List every study-file key with its default value (of the rotor, or of `--preset NAME`).
+    Keys {
+        /// A preset whose keys to list (default: the rotor preset).
+        #[arg(long)]
+        preset: Option<String>,
+    },
 }
 
 /// A CLI failure: bad input (exit 2) or a failed computation (exit 1).
@@ -257,7 +267,7 @@ fn main() -> ExitCode {
             series::embed(&study, &d, max_dimension, data.delay)
         }
         Command::Map { study, resume } => commands::map(&study, resume),
-        Command::Keys => commands::keys(),
+        Command::Keys { preset } => reference::keys(preset.as_deref()),
     };
     match result {
         Ok(code) => code,
