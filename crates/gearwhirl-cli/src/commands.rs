@@ -1101,7 +1101,8 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
             time_base: TimeBase::SpinAngle,
         };
         eprintln!(
-            "QR spectrum ({N} exponents, fixed RK4 step Δτ = {:.6})",
+            "QR spectrum ({} exponents of the evolving states, fixed RK4 step Δτ = {:.6})",
+            model.evolving_states().iter().filter(|&&m| m).count(),
             st.step()
         );
         let sp = spectrum_flow(&model, 0.0, x0, st.step(), &qs)
@@ -1133,7 +1134,7 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
         out.figures(&paths);
         if let Some(sp) = &spec {
             let cols: Vec<String> = std::iter::once("revolution".to_string())
-                .chain((1..=N).map(|k| format!("lambda_{k}")))
+                .chain((1..=sp.exponents.len()).map(|k| format!("lambda_{k}")))
                 .collect();
             let cols: Vec<&str> = cols.iter().map(|c| c.as_str()).collect();
             let rows: Vec<Vec<f64>> = sp

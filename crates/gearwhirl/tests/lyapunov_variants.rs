@@ -263,3 +263,73 @@ fn extended_variants_match_the_linearised_period_map() {
     };
     assert_outcome("V1 + V2 + V3", &extended(frozen, both));
 }
+
+/// The QR spectrum reports only the evolving states: 16 exponents for V1 (q, q′ held), 22 for
+/// V2 alone (station 2: four coordinates and their velocities held), 30 for V2 + V3 — no
+/// spurious exact zeros from held directions.
+/// Its largest exponent agrees with the two-trajectory estimate over the same window
+/// (s = 0.5, period-1): both approach the Floquet exponent, and over 50 revolutions each
+/// carries an alignment term of at most ln(cond V)/(2π·50) ≈ 0.02 (cond V ≤ 10³).
+#[test]
+fn spectrum_reports_only_the_evolving_states() {
+    use gearwhirl::analysis::lyapunov::{spectrum_flow, JacobianSource, QrSettings, TimeBase};
+    const ALIGNMENT_BOUND: f64 = 0.02;
+    fn spectrum<S: DynamicalSystem<N>, const N: usize>(sys: &S, x0: [f64; N]) -> Vec<f64> {
+        let settings = QrSettings {
+            reorthonormalisation_interval: 60,
+            transient_intervals: 10 * 20,
+            measured_intervals: 50 * 10,
+            jacobian: JacobianSource::FiniteDifference,
+            record_every: 10,
+            time_base: TimeBase::SpinAngle,
+        };
+        let x = integrate_grid(sys, 0.0, x0, STEPS * 100, &plain(), &mut ()).x;
+        spectrum_flow(sys, TAU * 100.0, x, TAU / STEPS as f64, &settings)
+            .unwrap()
+            .exponents
+    }
+    let frozen = Options {
+        torsion: Torsion::Frozen,
+        ..Options::default()
+    };
+    let m = WaterGearRotor::new(&Parameters::default(), &frozen, SPEED_RATIO).unwrap();
+    let sp = spectrum(&m, m.default_initial_state());
+    assert_eq!(sp.len(), STATES - 2);
+    let o = base(frozen, &Parameters::default());
+    assert!(
+        (sp[0] - o.spectral).abs() < ALIGNMENT_BOUND,
+        "QR λ₁ {} against ln ρ/2π {}",
+        sp[0],
+        o.spectral
+    );
+    for (v, n) in [
+        (
+            ExtendedVariants {
+                separate_pinion: true,
+                two_stations: false,
+            },
+            EXTENDED_STATES - 8,
+        ),
+        (
+            ExtendedVariants {
+                separate_pinion: true,
+                two_stations: true,
+            },
+            EXTENDED_STATES,
+        ),
+    ] {
+        let m = WaterGearRotorExtended::new(
+            &Parameters::default(),
+            &Options::default(),
+            v,
+            SPEED_RATIO,
+        )
+        .unwrap();
+        let sp = spectrum(&m, m.default_initial_state());
+        assert_eq!(sp.len(), n, "{v:?}");
+        assert!(
+            sp.iter().all(|l| *l != 0.0),
+            "{v:?}: an exact zero exponent: {sp:?}"
+        );
+    }
+}

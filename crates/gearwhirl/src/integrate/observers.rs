@@ -121,10 +121,13 @@ pub struct DivergenceGuard {
 impl<const N: usize> Observer<N> for DivergenceGuard {
     #[inline]
     fn observe(&mut self, _n: u64, _t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
-        // Fast path, branch-free over the components (vectorised): `|v| ≤ bound` is false for
-        // NaN and ±∞, so one combined test admits exactly the states the scan below admits.
+        // Fast path, branch-free over the components (vectorised): `|v| < ∞` is false for NaN
+        // and ±∞, and `|v| ≤ bound` for values beyond the bound (the bound may be ∞), so the
+        // combined test admits exactly the states the scan below admits.
         let bound = self.bound;
-        if x.iter().fold(true, |ok, &v| ok & (v.abs() <= bound)) {
+        if x.iter().fold(true, |ok, &v| {
+            ok & (v.abs() < f64::INFINITY) & (v.abs() <= bound)
+        }) {
             return ControlFlow::Continue(());
         }
         for (index, &v) in x.iter().enumerate() {
@@ -157,5 +160,41 @@ impl<S: DynamicalSystem<N>, const N: usize> Observer<N> for ModelGuard<'_, S> {
             Ok(()) => ControlFlow::Continue(()),
             Err(f) => ControlFlow::Break(StopReason::Fault(f)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The guard's fast path admits exactly what its scan admits: with a finite bound and with
+    /// an infinite one (the Lyapunov estimators' choice), NaN, +∞ and −∞ are non-finite faults
+    /// at their index, a value beyond a finite bound is a bound fault, and a state with every
+    /// |v| ≤ bound passes.
+    #[test]
+    fn divergence_guard_catches_non_finite_and_out_of_bound_components() {
+        for bound in [10.0, f64::INFINITY] {
+            let mut g = DivergenceGuard { bound };
+            assert_eq!(
+                g.observe(0, 0.0, &[1.0, -10.0, 0.0]),
+                ControlFlow::Continue(())
+            );
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(
+                    g.observe(0, 0.0, &[1.0, bad, 0.0]),
+                    ControlFlow::Break(StopReason::Fault(StateFault::NonFinite { index: 1 })),
+                    "{bad} with bound {bound}"
+                );
+            }
+        }
+        let mut g = DivergenceGuard { bound: 10.0 };
+        assert_eq!(
+            g.observe(0, 0.0, &[1.0, 0.0, -10.5]),
+            ControlFlow::Break(StopReason::Fault(StateFault::BeyondBound {
+                index: 2,
+                value: -10.5,
+                bound: 10.0
+            }))
+        );
     }
 }

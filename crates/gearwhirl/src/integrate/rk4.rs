@@ -238,6 +238,18 @@ fn advance_substeps<S: DynamicalSystem<N>, const N: usize>(
     }
 }
 
+/// The first of two plain steps whose result is compared with one double step (the probe).
+struct ProbedPair<I, const N: usize> {
+    /// State at the start of the pair.
+    start: [f64; N],
+    /// Inputs at the start of the pair.
+    inputs_start: I,
+    /// Inputs at the end of the first step: the middle of the double step.
+    inputs_middle: I,
+    /// Time at the start of the pair.
+    t: f64,
+}
+
 /// Max-norm of the difference of two states divided by 15 (the step-doubling estimate).
 #[inline]
 fn doubling_estimate<const N: usize>(coarse: &[f64; N], fine: &[f64; N]) -> f64 {
@@ -326,9 +338,8 @@ where
                 0
             };
             let mut until_probe: u32 = 0;
-            // A probed pair in progress: its start state, the inputs at its start and middle,
-            // and its start time.
-            let mut pending: Option<([f64; N], S::Inputs, S::Inputs, f64)> = None;
+            // A probed pair in progress.
+            let mut pending: Option<ProbedPair<S::Inputs, N>> = None;
             for n in 0..n_steps {
                 let t = grid(n);
                 let t1 = grid(n + 1);
@@ -352,7 +363,13 @@ where
                 };
                 let start = x;
                 rk4_step(sys, t, t1 - t, &u0, &u1, &u2, &mut x);
-                if let Some((xs, ua, ub, ts)) = pending.take() {
+                if let Some(ProbedPair {
+                    start: xs,
+                    inputs_start: ua,
+                    inputs_middle: ub,
+                    t: ts,
+                }) = pending.take()
+                {
                     // Second step of a probed pair: one step of twice the size from the pair's
                     // start, with the tabulated inputs at its start, middle and end.
                     let mut doubled = xs;
@@ -362,7 +379,12 @@ where
                     let e = 0.5 * doubling_estimate(&doubled, &x);
                     max_err = if max_err.is_nan() { e } else { max_err.max(e) };
                 } else if probe {
-                    pending = Some((start, u0, u2, t));
+                    pending = Some(ProbedPair {
+                        start,
+                        inputs_start: u0,
+                        inputs_middle: u2,
+                        t,
+                    });
                     if let Some(rate) = sys.stiffness_rate(&start) {
                         let r = rate * h / RK4_REAL_STABILITY_LIMIT;
                         max_ratio = if max_ratio.is_nan() {

@@ -481,11 +481,29 @@ pub fn spectrum_flow<S, const N: usize>(
 where
     S: DynamicalSystem<N>,
 {
-    let run = tangent_flow::<S, N, N>(sys, t0, x0, step, settings, identity::<N>())?;
+    // The frame starts with the unit vectors of the evolving states, then those of the held
+    // ones ([`DynamicalSystem::evolving_states`]). Held rows of the Jacobian are zero, so the
+    // span of the first vectors (the evolving subspace) is invariant and Gram–Schmidt never
+    // mixes the held vectors into it: the first `active` exponents are the spectrum of the
+    // evolving states, and the held directions (exactly neutral) are not reported.
+    let mask = sys.evolving_states();
+    let active = mask.iter().filter(|&&m| m).count();
+    if active == 0 {
+        return Err(LyapunovError::NoEvolvingState);
+    }
+    let mut frame = [[0.0; N]; N];
+    for (k, i) in (0..N)
+        .filter(|&i| mask[i])
+        .chain((0..N).filter(|&i| !mask[i]))
+        .enumerate()
+    {
+        frame[k][i] = 1.0;
+    }
+    let run = tangent_flow::<S, N, N>(sys, t0, x0, step, settings, frame)?;
     let h = step;
     let k = settings.reorthonormalisation_interval as u64;
     let (raw, sum) = run.acc.finish();
-    let exponents = descending(&raw);
+    let exponents = descending(&raw[..active]);
     let time_base = settings.time_base;
     // All `Some` for the spin-angle time base, all `None` otherwise.
     let per_revolution: Option<Vec<f64>> = exponents
@@ -500,7 +518,15 @@ where
         per_revolution_unit: per_revolution.as_ref().map(|_| PER_REVOLUTION.to_string()),
         per_revolution,
         sum,
-        convergence: run.acc.convergence_vectors(),
+        convergence: run
+            .acc
+            .convergence_vectors()
+            .into_iter()
+            .map(|(t, mut l)| {
+                l.truncate(active);
+                (t, l)
+            })
+            .collect(),
         method: format!(
             "QR re-orthonormalisation (modified Gram–Schmidt, two passes) of the RK4 tangent \
              map of a flow: fixed step Δt = {h}, re-orthonormalised every {k} steps ({} time \
@@ -529,6 +555,8 @@ fn tangent_vector_settings(settings: &QrSettings) -> BenettinSettings {
         measured_intervals: settings.measured_intervals,
         record_every: settings.record_every,
         time_base: settings.time_base,
+        block_intervals: BenettinSettings::default().block_intervals,
+        early_stop: None,
     }
 }
 
@@ -572,6 +600,11 @@ where
             .iter()
             .map(|(t, l)| (*t, l[0]))
             .collect(),
+        // The block spread is a property of the two-trajectory estimator (used to classify
+        // rotor responses); the tangent-vector estimate of a smooth reference system has none.
+        standard_error: f64::NAN,
+        blocks: 0,
+        measured_intervals: settings.measured_intervals,
         method: format!(
             "tangent vector (variational equation integrated with the state by the combined \
              RK4 step): fixed step Δt = {h}, renormalised every {k} steps ({} time units), {} \
@@ -699,6 +732,9 @@ where
         per_revolution: None,
         per_revolution_unit: None,
         convergence: acc.convergence.iter().map(|(t, l)| (*t, l[0])).collect(),
+        standard_error: f64::NAN,
+        blocks: 0,
+        measured_intervals: settings.measured_intervals,
         method: format!(
             "tangent vector multiplied by the map Jacobian: renormalised every {k} iterations, \
              {} transient + {} measured intervals; Jacobian: {jac_words}",
