@@ -57,6 +57,23 @@ impl fmt::Display for StateFault {
     }
 }
 
+/// Whether every component of `x` is finite and at most `bound` in absolute value (`bound`
+/// may be ∞). The hot-loop form of the state guards, in integer arithmetic: for a
+/// non-negative double the IEEE-754 bit pattern orders like the value, +∞ and every NaN lie
+/// above the largest finite one, so the largest `|v|` bit pattern (sign bit cleared) is compared
+/// once with that of `min(bound, f64::MAX)`. No branch per component; callers scan for the
+/// offending index only when it returns `false`.
+#[inline(always)]
+pub fn finite_and_within<const N: usize>(x: &[f64; N], bound: f64) -> bool {
+    const ABS: u64 = 0x7FFF_FFFF_FFFF_FFFF;
+    let limit = if bound < f64::MAX { bound } else { f64::MAX };
+    let mut largest = 0u64;
+    for &v in x {
+        largest = largest.max(v.to_bits() & ABS);
+    }
+    largest <= limit.to_bits()
+}
+
 /// A system of first-order ODEs `x' = f(t, x)` with `N` states.
 pub trait DynamicalSystem<const N: usize> {
     /// Explicit-time inputs precomputed for one time instant (forcing phases, for example).

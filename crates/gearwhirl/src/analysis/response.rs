@@ -1,7 +1,7 @@
 //! Steady-response runs of a rotor model: transient, then a recorded window with its
 //! stroboscopic (once-per-revolution) Poincaré section and, optionally, the time series.
 
-use crate::integrate::observers::{DivergenceGuard, ModelGuard, Recorder, Stroboscopic};
+use crate::integrate::observers::{DivergenceGuard, Every, ModelGuard, Recorder, Stroboscopic};
 use crate::integrate::rk4::{integrate_grid, Rk4Config, Rk4Mode, Rk4Report};
 use crate::integrate::RunStatus;
 use crate::system::DynamicalSystem;
@@ -76,6 +76,13 @@ impl<const N: usize> Response<N> {
     }
 }
 
+/// Output steps between two checks of the divergence bound in [`run_response`]: a state that
+/// crossed `divergence_bound` is reported at most this many steps (16 steps = 0.17 rad at
+/// 600 steps per revolution) after the crossing; so are non-finite states of a system whose
+/// [`DynamicalSystem::check_state`] does not look for them. The rotor models' check (run every
+/// step) reports non-finite components and film rupture at the step they occur.
+pub const DIVERGENCE_CHECK_STRIDE: u32 = 16;
+
 /// Integrates `sys` from `x0` at τ = 0 with `settings`, recording the section (and series).
 pub fn run_response<S, const N: usize>(
     sys: &S,
@@ -95,11 +102,17 @@ where
         mode: settings.mode,
     };
     let clock = std::time::Instant::now();
+    // The model's admissibility check (non-finite components, film rupture) runs every step;
+    // the divergence bound (a slow blow-up that stays beyond the bound once reached) every
+    // [`DIVERGENCE_CHECK_STRIDE`] steps.
     let mut guard = (
-        DivergenceGuard {
-            bound: settings.divergence_bound,
-        },
         ModelGuard { system: sys },
+        Every::new(
+            DIVERGENCE_CHECK_STRIDE,
+            DivergenceGuard {
+                bound: settings.divergence_bound,
+            },
+        ),
     );
     let (report, series) = if settings.record_series {
         let every = settings.record_every.max(1) as u64;

@@ -121,13 +121,8 @@ pub struct DivergenceGuard {
 impl<const N: usize> Observer<N> for DivergenceGuard {
     #[inline]
     fn observe(&mut self, _n: u64, _t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
-        // Fast path, branch-free over the components (vectorised): `|v| < ∞` is false for NaN
-        // and ±∞, and `|v| ≤ bound` for values beyond the bound (the bound may be ∞), so the
-        // combined test admits exactly the states the scan below admits.
-        let bound = self.bound;
-        if x.iter().fold(true, |ok, &v| {
-            ok & (v.abs() < f64::INFINITY) & (v.abs() <= bound)
-        }) {
+        // Fast path: admits exactly the states the scan below admits.
+        if crate::system::finite_and_within(x, self.bound) {
             return ControlFlow::Continue(());
         }
         for (index, &v) in x.iter().enumerate() {
@@ -143,6 +138,43 @@ impl<const N: usize> Observer<N> for DivergenceGuard {
             }
         }
         ControlFlow::Continue(())
+    }
+}
+
+/// Runs `inner` at the first output step and then every `stride` steps only: for checks whose
+/// condition, once true, stays true (a state beyond the divergence bound), so checking less
+/// often only delays the report by fewer than `stride` steps. The per-step work is a counter.
+#[derive(Debug, Clone, Copy)]
+pub struct Every<O> {
+    /// Steps between checks (≥ 1).
+    pub stride: u32,
+    /// Steps left before the next check.
+    countdown: u32,
+    /// The observer run at the checked steps.
+    pub inner: O,
+}
+
+impl<O> Every<O> {
+    /// `inner` at the first step and every `stride` steps after it.
+    pub fn new(stride: u32, inner: O) -> Self {
+        Every {
+            stride: stride.max(1),
+            countdown: 0,
+            inner,
+        }
+    }
+}
+
+impl<const N: usize, O: Observer<N>> Observer<N> for Every<O> {
+    #[inline(always)]
+    fn observe(&mut self, n: u64, t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
+        if self.countdown == 0 {
+            self.countdown = self.stride - 1;
+            self.inner.observe(n, t, x)
+        } else {
+            self.countdown -= 1;
+            ControlFlow::Continue(())
+        }
     }
 }
 

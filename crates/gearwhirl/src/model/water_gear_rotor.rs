@@ -846,9 +846,8 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
 
     #[inline]
     fn check_state(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
-        // Branch-free finiteness test (v·0 is NaN exactly for NaN and ±∞); the scan for the
-        // index runs only when it fails.
-        if z.iter().fold(0.0, |a, &v| a + v * 0.0) != 0.0 {
+        // Branch-free finiteness test; the scan for the index runs only when it fails.
+        if !crate::system::finite_and_within(z, f64::INFINITY) {
             let index = z.iter().position(|v| !v.is_finite()).unwrap_or(0);
             return Err(StateFault::NonFinite { index });
         }
