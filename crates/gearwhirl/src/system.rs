@@ -111,6 +111,16 @@ pub trait DynamicalSystem<const N: usize> {
         Ok(())
     }
 
+    /// The part of [`Self::check_state`] a run checks after *every* output step; the full check
+    /// runs every few steps ([`crate::analysis::response::DIVERGENCE_CHECK_STRIDE`]). For the
+    /// rotor models this is the film-rupture test alone, which a non-finite journal or housing
+    /// coordinate also fails (reported as non-finite, with its index): a non-finite value
+    /// anywhere else reaches the film within one RK4 step, since every body couples to it.
+    /// Default: the full check.
+    fn check_step(&self, x: &[f64; N]) -> Result<(), StateFault> {
+        self.check_state(x)
+    }
+
     /// Which states evolve: `false` marks a state the model holds fixed (its derivative is
     /// identically zero and it enters no other equation as a variable), such as the torsion of
     /// a frozen-torsion variant or the states of an inactive structural variant. Analyses that

@@ -1,7 +1,9 @@
 //! Steady-response runs of a rotor model: transient, then a recorded window with its
 //! stroboscopic (once-per-revolution) Poincaré section and, optionally, the time series.
 
-use crate::integrate::observers::{DivergenceGuard, Every, ModelGuard, Recorder, Stroboscopic};
+use crate::integrate::observers::{
+    DivergenceGuard, Every, ModelGuard, Recorder, StepGuard, Stroboscopic,
+};
 use crate::integrate::rk4::{integrate_grid, Rk4Config, Rk4Mode, Rk4Report};
 use crate::integrate::RunStatus;
 use crate::system::DynamicalSystem;
@@ -78,9 +80,10 @@ impl<const N: usize> Response<N> {
 
 /// Output steps between two checks of the divergence bound in [`run_response`]: a state that
 /// crossed `divergence_bound` is reported at most this many steps (16 steps = 0.17 rad at
-/// 600 steps per revolution) after the crossing; so are non-finite states of a system whose
-/// [`DynamicalSystem::check_state`] does not look for them. The rotor models' check (run every
-/// step) reports non-finite components and film rupture at the step they occur.
+/// 600 steps per revolution) after the crossing; so are the model's full admissibility check
+/// ([`DynamicalSystem::check_state`]) and non-finite states. Its per-step check
+/// ([`DynamicalSystem::check_step`], the film-rupture test for the rotor models) runs every
+/// step, so film rupture is reported at the step it occurs.
 pub const DIVERGENCE_CHECK_STRIDE: u32 = 16;
 
 /// Integrates `sys` from `x0` at τ = 0 with `settings`, recording the section (and series).
@@ -102,16 +105,19 @@ where
         mode: settings.mode,
     };
     let clock = std::time::Instant::now();
-    // The model's admissibility check (non-finite components, film rupture) runs every step;
-    // the divergence bound (a slow blow-up that stays beyond the bound once reached) every
+    // The model's per-step check (film rupture) runs every step; its full admissibility check
+    // and the divergence bound (conditions that persist once reached) every
     // [`DIVERGENCE_CHECK_STRIDE`] steps.
     let mut guard = (
-        ModelGuard { system: sys },
+        StepGuard { system: sys },
         Every::new(
             DIVERGENCE_CHECK_STRIDE,
-            DivergenceGuard {
-                bound: settings.divergence_bound,
-            },
+            (
+                DivergenceGuard {
+                    bound: settings.divergence_bound,
+                },
+                ModelGuard { system: sys },
+            ),
         ),
     );
     let (report, series) = if settings.record_series {

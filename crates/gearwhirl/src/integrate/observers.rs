@@ -178,6 +178,23 @@ impl<const N: usize, O: Observer<N>> Observer<N> for Every<O> {
     }
 }
 
+/// Stops the run when the model's per-step check fails ([`DynamicalSystem::check_step`], for
+/// example a film thickness ≤ 0); pair it with a [`ModelGuard`] run less often.
+pub struct StepGuard<'a, S> {
+    /// The model whose per-step check is applied.
+    pub system: &'a S,
+}
+
+impl<S: DynamicalSystem<N>, const N: usize> Observer<N> for StepGuard<'_, S> {
+    #[inline]
+    fn observe(&mut self, _n: u64, _t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
+        match self.system.check_step(x) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(f) => ControlFlow::Break(StopReason::Fault(f)),
+        }
+    }
+}
+
 /// Stops the run when the model reports an inadmissible state
 /// ([`DynamicalSystem::check_state`], for example a film thickness ≤ 0).
 pub struct ModelGuard<'a, S> {

@@ -361,7 +361,12 @@ where
                 } else {
                     until_probe - 1
                 };
-                let start = x;
+                // The pair's start is kept only when a probe starts here.
+                let start = if probe && pending.is_none() {
+                    Some(x)
+                } else {
+                    None
+                };
                 rk4_step(sys, t, t1 - t, &u0, &u1, &u2, &mut x);
                 if let Some(ProbedPair {
                     start: xs,
@@ -378,7 +383,7 @@ where
                     // |y_{h,h} − y_{2h}|/15 is the error of the pair; per step taken, half.
                     let e = 0.5 * doubling_estimate(&doubled, &x);
                     max_err = if max_err.is_nan() { e } else { max_err.max(e) };
-                } else if probe {
+                } else if let Some(start) = start {
                     pending = Some(ProbedPair {
                         start,
                         inputs_start: u0,

@@ -844,6 +844,25 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
         m
     }
 
+    /// The film-rupture test alone: ε² ≥ limit², or a non-finite film coordinate (then
+    /// reported as non-finite with its index).
+    #[inline]
+    fn check_step(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
+        let dx = z[index::X_J] - z[index::X_B];
+        let dy = z[index::Y_J] - z[index::Y_B];
+        let e2 = dx * dx + dy * dy;
+        if e2 < self.e_limit2 {
+            return Ok(());
+        }
+        if e2.is_nan() {
+            self.check_state(z)
+        } else {
+            Err(StateFault::FilmRupture {
+                eccentricity_ratio: e2.sqrt(),
+            })
+        }
+    }
+
     #[inline]
     fn check_state(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
         // Branch-free finiteness test; the scan for the index runs only when it fails.
@@ -1259,5 +1278,48 @@ mod tests {
         let low = m.inputs(0.95 * TAU / 20.0).mesh_factor;
         assert!((low - 0.01).abs() < 1e-12, "low level {low}");
         assert!(WaterGearRotor::new(&with(0.6), &Options::default(), 1.0).is_ok());
+    }
+
+    /// The per-step check is the film test: a non-finite journal coordinate is reported as
+    /// non-finite at its index, ε ≥ the limit as rupture; a non-finite gear coordinate passes
+    /// it (the film has not seen it yet) but not the full check, which a run applies every
+    /// 16 steps — and a run from such a state is reported as diverged, never as ok.
+    #[test]
+    fn per_step_check_is_the_film_test_and_runs_still_catch_everything() {
+        let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), 1.0).unwrap();
+        let ok = m.default_initial_state();
+        assert_eq!(m.check_step(&ok), Ok(()));
+        let mut z = ok;
+        z[index::X_J] = f64::NAN;
+        assert_eq!(
+            m.check_step(&z),
+            Err(StateFault::NonFinite { index: index::X_J })
+        );
+        let mut z = ok;
+        z[index::X_J] = 1.0;
+        z[index::Y_J] = 0.0;
+        z[index::X_B] = 0.0;
+        z[index::Y_B] = 0.0;
+        assert!(matches!(
+            m.check_step(&z),
+            Err(StateFault::FilmRupture { .. })
+        ));
+        let mut z = ok;
+        z[index::X_G] = f64::INFINITY;
+        assert_eq!(m.check_step(&z), Ok(()));
+        assert_eq!(
+            m.check_state(&z),
+            Err(StateFault::NonFinite { index: index::X_G })
+        );
+        let r = run_response(
+            &m,
+            z,
+            &ResponseSettings {
+                transient_revolutions: 1,
+                recorded_revolutions: 1,
+                ..Default::default()
+            },
+        );
+        assert!(!r.report.status.is_ok(), "{:?}", r.report.status);
     }
 }

@@ -594,13 +594,31 @@ impl DynamicalSystem<EXTENDED_STATES> for WaterGearRotorExtended {
         m
     }
 
+    /// The film-rupture test of each active station alone (a non-finite film coordinate fails
+    /// it too and is then reported by [`Self::check_state`] with its index).
+    #[inline]
+    fn check_step(&self, z: &[f64; EXTENDED_STATES]) -> Result<(), StateFault> {
+        use ext_index::*;
+        let e2 = |b: usize, j: usize| {
+            let dx = z[j] - z[b];
+            let dy = z[j + 1] - z[b + 1];
+            dx * dx + dy * dy
+        };
+        let ok1 = e2(X_B, X_J) < self.e_limit2;
+        let ok2 = !self.variants.two_stations || e2(X_B2, X_J2) < self.e_limit2;
+        if ok1 && ok2 {
+            Ok(())
+        } else {
+            self.check_state(z)
+        }
+    }
+
     /// Non-finite components, then film rupture at film 1 and (with V3) film 2.
     fn check_state(&self, z: &[f64; EXTENDED_STATES]) -> Result<(), StateFault> {
         use ext_index::*;
-        for (index, v) in z.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(StateFault::NonFinite { index });
-            }
+        if !crate::system::finite_and_within(z, f64::INFINITY) {
+            let index = z.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            return Err(StateFault::NonFinite { index });
         }
         let stations: &[(usize, usize)] = if self.variants.two_stations {
             &[(X_B, X_J), (X_B2, X_J2)]
