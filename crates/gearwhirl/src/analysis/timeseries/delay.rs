@@ -131,51 +131,113 @@ pub fn average_mutual_information(
     max_lag: usize,
     bins: HistogramBins,
 ) -> Result<MutualInformation, TimeSeriesError> {
-    validate_series(series)?;
-    let n = series.len();
-    if max_lag + 1 >= n {
-        return Err(TimeSeriesError::invalid(
-            "max_lag",
-            max_lag,
-            "at most the series length minus 2",
-        ));
+    let mut h = AmiHistogram::new(series, max_lag, bins)?;
+    let ami: Vec<f64> = (0..=max_lag).map(|k| h.at_lag(k)).collect();
+    let first_minimum = (1..max_lag).find(|&k| ami[k] < ami[k - 1] && ami[k] <= ami[k + 1]);
+    Ok(MutualInformation {
+        ami,
+        bins: h.bins,
+        first_minimum,
+    })
+}
+
+/// The first local minimum of the average mutual information within `max_lag` (the
+/// [`MutualInformation::first_minimum`] of [`average_mutual_information`], the same
+/// values), evaluating lag after lag and stopping at the minimum: `O(N·(k* + 2))` for a
+/// minimum at `k*` instead of `O(N·max_lag)`.
+///
+/// Errors: as [`average_mutual_information`].
+pub fn first_minimum_of_mutual_information(
+    series: &[f64],
+    max_lag: usize,
+    bins: HistogramBins,
+) -> Result<Option<usize>, TimeSeriesError> {
+    let mut h = AmiHistogram::new(series, max_lag, bins)?;
+    if max_lag < 2 {
+        return Ok(None);
     }
-    let b = match bins {
-        HistogramBins::Sturges => (n as f64).log2().ceil() as usize + 1,
-        HistogramBins::Count(b) => b,
-    };
-    if b < 2 {
-        return Err(TimeSeriesError::invalid("bins", b, ">= 2"));
+    let (mut before, mut here) = (h.at_lag(0), h.at_lag(1));
+    for k in 1..max_lag {
+        let next = h.at_lag(k + 1);
+        if here < before && here <= next {
+            return Ok(Some(k));
+        }
+        (before, here) = (here, next);
     }
-    let (lo, hi) = series
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), &v| {
-            (a.min(v), z.max(v))
-        });
-    // Linear binning: bin j has its centre at lo + (j + ½)·width.
-    let scale = b as f64 / (hi - lo);
-    let share: Vec<(usize, f64)> = series
-        .iter()
-        .map(|&v| {
-            let x = (v - lo) * scale - 0.5;
-            if x <= 0.0 {
-                (0, 1.0)
-            } else if x >= (b - 1) as f64 {
-                (b - 2, 0.0)
-            } else {
-                let j = (x.floor() as usize).min(b - 2);
-                (j, 1.0 - (x - j as f64))
-            }
+    Ok(None)
+}
+
+/// The linear-binning joint histogram of the module documentation, reused lag after lag
+/// (no allocation per lag).
+struct AmiHistogram<'a> {
+    /// `share[t] = (j, w)`: weight w in bin j and 1 − w in bin j + 1.
+    share: Vec<(usize, f64)>,
+    series: &'a [f64],
+    bins: usize,
+    joint: Vec<f64>,
+    row: Vec<f64>,
+    col: Vec<f64>,
+}
+
+impl<'a> AmiHistogram<'a> {
+    fn new(
+        series: &'a [f64],
+        max_lag: usize,
+        bins: HistogramBins,
+    ) -> Result<Self, TimeSeriesError> {
+        validate_series(series)?;
+        let n = series.len();
+        if max_lag + 1 >= n {
+            return Err(TimeSeriesError::invalid(
+                "max_lag",
+                max_lag,
+                "at most the series length minus 2",
+            ));
+        }
+        let b = match bins {
+            HistogramBins::Sturges => (n as f64).log2().ceil() as usize + 1,
+            HistogramBins::Count(b) => b,
+        };
+        if b < 2 {
+            return Err(TimeSeriesError::invalid("bins", b, ">= 2"));
+        }
+        let (lo, hi) = series
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), &v| {
+                (a.min(v), z.max(v))
+            });
+        // Linear binning: bin j has its centre at lo + (j + ½)·width.
+        let scale = b as f64 / (hi - lo);
+        let share: Vec<(usize, f64)> = series
+            .iter()
+            .map(|&v| {
+                let x = (v - lo) * scale - 0.5;
+                if x <= 0.0 {
+                    (0, 1.0)
+                } else if x >= (b - 1) as f64 {
+                    (b - 2, 0.0)
+                } else {
+                    let j = (x.floor() as usize).min(b - 2);
+                    (j, 1.0 - (x - j as f64))
+                }
+            })
+            .collect();
+        Ok(AmiHistogram {
+            share,
+            series,
+            bins: b,
+            joint: vec![0.0; b * b],
+            row: vec![0.0; b],
+            col: vec![0.0; b],
         })
-        .collect();
-    // share[t] = (j, w): weight w in bin j and 1 − w in bin j + 1.
-    let mut joint = vec![0.0f64; b * b];
-    let mut row = vec![0.0f64; b];
-    let mut col = vec![0.0f64; b];
-    let mut ami = Vec::with_capacity(max_lag + 1);
-    for k in 0..=max_lag {
+    }
+
+    /// `I(k)` in nats.
+    fn at_lag(&mut self, k: usize) -> f64 {
+        let (b, share) = (self.bins, &self.share);
+        let joint = &mut self.joint;
         joint.fill(0.0);
-        let m = n - k;
+        let m = self.series.len() - k;
         for t in 0..m {
             let (p, wp) = share[t];
             let (q, wq) = share[t + k];
@@ -186,6 +248,7 @@ pub fn average_mutual_information(
             joint[r0 + b] += vp * wq;
             joint[r0 + b + 1] += vp * vq;
         }
+        let (row, col) = (&mut self.row, &mut self.col);
         row.fill(0.0);
         col.fill(0.0);
         for p in 0..b {
@@ -204,14 +267,8 @@ pub fn average_mutual_information(
                 }
             }
         }
-        ami.push(i.max(0.0));
+        i.max(0.0)
     }
-    let first_minimum = (1..max_lag).find(|&k| ami[k] < ami[k - 1] && ami[k] <= ami[k + 1]);
-    Ok(MutualInformation {
-        ami,
-        bins: b,
-        first_minimum,
-    })
 }
 
 #[cfg(test)]
@@ -322,6 +379,29 @@ mod tests {
         );
         let k = mi.first_minimum.unwrap();
         assert!(LORENZ_AMI_RANGE.contains(&k), "{k}");
+    }
+
+    /// Oracle: the full curve of `average_mutual_information` (exact equality: the same
+    /// histogram code evaluates each lag), for a flow, a map, a sine and a series without a
+    /// minimum within the lags searched (a monotone ramp: None from both).
+    #[test]
+    fn early_stopping_minimum_equals_the_full_curve() {
+        let ramp: Vec<f64> = (0..500).map(|i| (i as f64).sqrt()).collect();
+        for (x, max_lag) in [
+            (lorenz_x(6000), 300),
+            (super::super::testdata::henon_x(3000), 40),
+            (sine(3000, PERIOD), 60),
+            (ramp, 30),
+        ] {
+            let full = average_mutual_information(&x, max_lag, HistogramBins::Sturges).unwrap();
+            let early =
+                first_minimum_of_mutual_information(&x, max_lag, HistogramBins::Sturges).unwrap();
+            assert_eq!(early, full.first_minimum);
+        }
+        assert!(matches!(
+            first_minimum_of_mutual_information(&sine(100, 10.0), 99, HistogramBins::Sturges),
+            Err(TimeSeriesError::InvalidParameter { .. })
+        ));
     }
 
     /// Oracle: the error rules of the module documentation.

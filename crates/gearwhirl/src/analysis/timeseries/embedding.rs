@@ -23,10 +23,13 @@
 //! Both skip exact repeats: the neighbour is the nearest *distinct* delay vector.
 //! - **Smith's criterion** (L. A. Smith, *Phys. Lett. A* 133 (1988) 283; seed 000 §7.5):
 //!   estimating a dimension D needs about `N ≥ 42^M` points, with M the integer part of D.
-//!   [`smith_criterion`] evaluates it; the dimension estimators report it when it is not met.
-//!   The embedding-dimension results check it for `M = m − 1` (a delay embedding of an
-//!   attractor of dimension D needs m > D, so `⌊D⌋ ≤ m − 1` and `42^{m−1}` points always
-//!   suffice).
+//!   [`smith_criterion`] evaluates it for a dimension estimate D (the correlation dimension
+//!   reports it with `M = ⌊D₂⌋`). For a suggested embedding dimension m,
+//!   [`smith_criterion_for_embedding`] is the one place that decides M: `M = m − 1` (a delay
+//!   embedding of an attractor of dimension D needs m > D, so `⌊D⌋ ≤ m − 1` and `42^{m−1}`
+//!   points always suffice). The embedding results carry it
+//!   ([`FalseNearestNeighbours::smith`], [`CaoEmbedding::smith`]) and warn when it is not
+//!   met; callers report those, they do not recompute M.
 
 use super::neighbours::KdTree;
 use super::{
@@ -68,6 +71,13 @@ pub fn smith_criterion(samples: usize, dimension: f64) -> SmithCriterion {
     }
 }
 
+/// Smith's criterion for a suggested embedding dimension `embedding` (m ≥ 1) from
+/// `samples` points: `M = m − 1` (see the module documentation). This is the only rule
+/// for M used with an embedding dimension; m = 0 is treated as m = 1 (M = 0).
+pub fn smith_criterion_for_embedding(samples: usize, embedding: usize) -> SmithCriterion {
+    smith_criterion(samples, embedding.saturating_sub(1) as f64)
+}
+
 /// Caveats attached to an embedding-dimension result.
 #[derive(Debug, Clone, PartialEq)]
 pub enum EmbeddingWarning {
@@ -76,7 +86,8 @@ pub enum EmbeddingWarning {
         /// The largest dimension tried.
         max_dimension: usize,
     },
-    /// The record is shorter than Smith's `42^{m−1}` for the suggested m.
+    /// The record is shorter than Smith's `42^{m−1}` for the suggested m
+    /// ([`smith_criterion_for_embedding`]).
     SmithCriterionNotMet(SmithCriterion),
     /// Cao's `E2(d)` stays within [`CaoConfig::e2_stochastic_band`] of 1 for every d: the
     /// series looks stochastic rather than deterministic.
@@ -150,6 +161,8 @@ pub struct FalseNearestNeighbours {
     pub fraction_attractor: Vec<f64>,
     /// The smallest d with `fraction ≤ fraction_threshold`.
     pub suggested: Option<usize>,
+    /// Smith's criterion for the suggested dimension ([`smith_criterion_for_embedding`]).
+    pub smith: Option<SmithCriterion>,
     /// Theiler window used.
     pub theiler: usize,
     /// Settings.
@@ -251,6 +264,7 @@ pub fn false_nearest_neighbours(
         fraction_distance: Vec::new(),
         fraction_attractor: Vec::new(),
         suggested: None,
+        smith: None,
         theiler: w,
         config: *config,
         warnings: Vec::new(),
@@ -285,7 +299,7 @@ pub fn false_nearest_neighbours(
         .zip(&out.fraction)
         .find(|(_, &f)| f <= config.fraction_threshold)
         .map(|(&d, _)| d);
-    finish_warnings(
+    out.smith = finish_warnings(
         &mut out.warnings,
         out.suggested,
         config.max_dimension,
@@ -294,19 +308,24 @@ pub fn false_nearest_neighbours(
     Ok(out)
 }
 
+/// The warnings of a suggested dimension, and its Smith criterion.
 fn finish_warnings(
     warnings: &mut Vec<EmbeddingWarning>,
     suggested: Option<usize>,
     max_dimension: usize,
     samples: usize,
-) {
+) -> Option<SmithCriterion> {
     match suggested {
-        None => warnings.push(EmbeddingWarning::NoDimensionFound { max_dimension }),
+        None => {
+            warnings.push(EmbeddingWarning::NoDimensionFound { max_dimension });
+            None
+        }
         Some(m) => {
-            let s = smith_criterion(samples, (m - 1) as f64);
+            let s = smith_criterion_for_embedding(samples, m);
             if !s.met {
                 warnings.push(EmbeddingWarning::SmithCriterionNotMet(s));
             }
+            Some(s)
         }
     }
 }
@@ -352,6 +371,8 @@ pub struct CaoEmbedding {
     pub e2: Vec<f64>,
     /// The smallest d with `E1(d) ≥ e1_saturation`.
     pub suggested: Option<usize>,
+    /// Smith's criterion for the suggested dimension ([`smith_criterion_for_embedding`]).
+    pub smith: Option<SmithCriterion>,
     /// Theiler window used.
     pub theiler: usize,
     /// Settings.
@@ -412,7 +433,7 @@ pub fn cao_embedding(series: &[f64], config: &CaoConfig) -> Result<CaoEmbedding,
         .find(|(_, &v)| v >= config.e1_saturation)
         .map(|(&d, _)| d);
     let mut warnings = Vec::new();
-    finish_warnings(&mut warnings, suggested, config.max_dimension, series.len());
+    let smith = finish_warnings(&mut warnings, suggested, config.max_dimension, series.len());
     if e2
         .iter()
         .all(|v| (v - 1.0).abs() <= config.e2_stochastic_band)
@@ -424,6 +445,7 @@ pub fn cao_embedding(series: &[f64], config: &CaoConfig) -> Result<CaoEmbedding,
         e1,
         e2,
         suggested,
+        smith,
         theiler: w,
         config: *config,
         warnings,
@@ -497,9 +519,11 @@ mod tests {
             .warnings
             .iter()
             .any(|w| matches!(w, EmbeddingWarning::SmithCriterionNotMet(s) if s.required_samples == 1764.0)));
+        assert_eq!(fnn.smith, Some(smith_criterion_for_embedding(1500, 3)));
     }
 
-    /// Oracle: Smith's rule N ≥ 42^M, M = ⌊D⌋ (exact arithmetic).
+    /// Oracle: Smith's rule N ≥ 42^M, M = ⌊D⌋ for a dimension D and M = m − 1 for an
+    /// embedding dimension m (exact arithmetic).
     #[test]
     fn smith_rule() {
         let s = smith_criterion(60_000, 2.05);
@@ -510,6 +534,20 @@ mod tests {
         let s = smith_criterion(60_000, 3.5);
         assert_eq!((s.integer_dimension, s.met), (3, false));
         assert!(smith_criterion(10, -1.0).met);
+        // For an embedding dimension m the rule is M = m − 1: m = 3 needs 42² = 1764
+        // samples (met by 60 000, not by 1500), m = 4 needs 42³ = 74 088.
+        let s = smith_criterion_for_embedding(60_000, 3);
+        assert_eq!(
+            (s.integer_dimension, s.required_samples, s.met),
+            (2, 1764.0, true)
+        );
+        assert!(!smith_criterion_for_embedding(1500, 3).met);
+        let s = smith_criterion_for_embedding(60_000, 4);
+        assert_eq!(
+            (s.integer_dimension, s.required_samples, s.met),
+            (3, 74_088.0, false)
+        );
+        assert_eq!(smith_criterion_for_embedding(5, 1).required_samples, 1.0);
     }
 
     /// Oracle: the error rules (the required length is max·τ + w + 2).

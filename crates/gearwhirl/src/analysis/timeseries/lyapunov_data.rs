@@ -38,12 +38,18 @@
 //!    `s(k)` inside lies within `±tolerance · S` of it (default tolerance 0.1);
 //! 3. the longest linear range wins (ties to the smallest deviation), and λ is its S.
 //!
-//! If no range qualifies, the fit falls back to the part of the curve between 10 % and
-//! 50 % of its total rise and [`LyapunovWarning::NoLinearRegion`] is reported. A total
+//! **Warnings, not numbers.** If no range qualifies, the curve has no linear region and no
+//! exponent is published: [`LyapunovFromData::lambda_per_sample`] and
+//! [`LyapunovFromData::lambda_per_time`] are `None`, with
+//! [`LyapunovWarning::NoLinearRegion`] — the rule that withholds D₂ without a plateau. For
+//! diagnosis only, the part of the curve between 10 % and 50 % of its total rise is still
+//! fitted ([`LyapunovFromData::fit_range`], [`LyapunovFromData::fit_slope`]). A total
 //! rise below `min_growth` (natural-log units; default 1, a factor e) means no exponential
-//! divergence was seen: the whole curve is fitted (giving λ ≈ 0 for a periodic signal) and
-//! [`LyapunovWarning::NoExponentialGrowth`] is reported. A curve still rising at its last
-//! step gets [`LyapunovWarning::NotSaturated`].
+//! divergence was seen: the whole curve is fitted and its slope is the estimate (λ ≈ 0 for a
+//! periodic signal, a valid answer: no divergence), with
+//! [`LyapunovWarning::NoExponentialGrowth`]. A curve still rising at its last step gets
+//! [`LyapunovWarning::NotSaturated`] (the exponent of its linear region is kept). A fixed
+//! range ([`DivergenceFit::Steps`]) is the caller's choice and always gives a number.
 //!
 //! **Determinism.** The references are split into fixed blocks of 1024; each block's
 //! sums are computed serially and the blocks are reduced in order, so the result does not
@@ -217,8 +223,8 @@ pub enum LyapunovWarning {
     /// The curve is still rising at its last step: the fit range may end early; raise
     /// `max_steps`.
     NotSaturated,
-    /// No range of the curve had flat local slopes; the fallback range (10–50 % of the
-    /// rise) was fitted.
+    /// No range of the curve had flat local slopes: no exponent is given (the fallback
+    /// range, 10–50 % of the rise, is fitted for diagnosis only).
     NoLinearRegion,
     /// From this step on no pair had a non-zero separation; the curve was cut there.
     Truncated {
@@ -244,7 +250,7 @@ impl fmt::Display for LyapunovWarning {
             ),
             LyapunovWarning::NoLinearRegion => write!(
                 f,
-                "no linear region found; fitted between 10 % and 50 % of the rise"
+                "no linear region in the divergence curve: no exponent is given"
             ),
             LyapunovWarning::NotSaturated => {
                 write!(f, "the divergence curve has not saturated; raise max_steps")
@@ -271,11 +277,16 @@ pub struct LyapunovFromData {
     pub divergence: Vec<f64>,
     /// Pairs (Rosenstein) or references (Kantz) averaged at each step.
     pub samples_per_step: Vec<usize>,
-    /// λ₁ per sample (the fitted slope).
-    pub lambda_per_sample: f64,
-    /// λ₁ per unit time, `lambda_per_sample / sample_interval`.
-    pub lambda_per_time: f64,
-    /// Fit range in steps (inclusive).
+    /// λ₁ per sample (the fitted slope), or `None` when the curve has no linear region
+    /// ([`LyapunovWarning::NoLinearRegion`]).
+    pub lambda_per_sample: Option<f64>,
+    /// λ₁ per unit time, `lambda_per_sample / sample_interval` (`None` with it).
+    pub lambda_per_time: Option<f64>,
+    /// Least-squares slope per sample over `fit_range`, also when λ₁ is withheld (for
+    /// diagnosis; not an estimate of λ₁ then).
+    pub fit_slope: f64,
+    /// Fit range in steps (inclusive): the linear region, or the fallback range fitted for
+    /// diagnosis when there is none.
     pub fit_range: (usize, usize),
     /// Fit range in units of time.
     pub fit_range_time: (f64, f64),
@@ -611,13 +622,16 @@ fn finish(
     let steps: Vec<usize> = (0..len).collect();
     let xs: Vec<f64> = (first..=last).map(|k| k as f64).collect();
     let slope = least_squares(&xs, &divergence[first..=last]).map_or(0.0, |(s, _)| s);
+    let valid = !warnings.contains(&LyapunovWarning::NoLinearRegion);
+    let lambda = valid.then_some(slope);
     Ok(LyapunovFromData {
         method,
         steps,
         divergence,
         samples_per_step: count[..len].to_vec(),
-        lambda_per_sample: slope,
-        lambda_per_time: slope / dt,
+        lambda_per_sample: lambda,
+        lambda_per_time: lambda.map(|l| l / dt),
+        fit_slope: slope,
         fit_range: (first, last),
         fit_range_time: (first as f64 * dt, last as f64 * dt),
         sample_interval: dt,
@@ -631,7 +645,7 @@ fn finish(
 
 #[cfg(test)]
 mod tests {
-    use super::super::testdata::{henon_x, lorenz_x, sine, LORENZ_DT};
+    use super::super::testdata::{henon_x, lorenz_x, sine, white_noise, LORENZ_DT};
     use super::*;
 
     /// Published Lorenz λ₁ per unit time (Sprott; reference-values §1).
@@ -652,16 +666,14 @@ mod tests {
         };
         let l = rosenstein(&x, &cfg).unwrap();
         eprintln!(
-            "lorenz Rosenstein: λ = {:.4}/time over steps {:?} (w = {}), warnings {:?}",
+            "lorenz Rosenstein: λ = {:?}/time over steps {:?} (w = {}), warnings {:?}",
             l.lambda_per_time, l.fit_range, l.theiler, l.warnings
         );
-        let rel = (l.lambda_per_time - LORENZ_LAMBDA).abs() / LORENZ_LAMBDA;
-        assert!(rel < LORENZ_LAMBDA_RELATIVE_BAND, "{}", l.lambda_per_time);
+        let (per_sample, per_time) = (l.lambda_per_sample.unwrap(), l.lambda_per_time.unwrap());
+        let rel = (per_time - LORENZ_LAMBDA).abs() / LORENZ_LAMBDA;
+        assert!(rel < LORENZ_LAMBDA_RELATIVE_BAND, "{per_time}");
         // Per unit time = per sample / Δt, Δt = 0.01 (rounding of one division).
-        assert!(
-            (l.lambda_per_sample / LORENZ_DT - l.lambda_per_time).abs()
-                <= f64::EPSILON * l.lambda_per_time.abs()
-        );
+        assert!((per_sample / LORENZ_DT - per_time).abs() <= f64::EPSILON * per_time.abs());
     }
 
     /// Oracle: as `lorenz_rosenstein`, with Kantz's method.
@@ -674,11 +686,12 @@ mod tests {
         };
         let l = kantz(&x, &cfg).unwrap();
         eprintln!(
-            "lorenz Kantz: λ = {:.4}/time over steps {:?} (ε = {:?}, w = {}), warnings {:?}",
+            "lorenz Kantz: λ = {:?}/time over steps {:?} (ε = {:?}, w = {}), warnings {:?}",
             l.lambda_per_time, l.fit_range, l.radius, l.theiler, l.warnings
         );
-        let rel = (l.lambda_per_time - LORENZ_LAMBDA).abs() / LORENZ_LAMBDA;
-        assert!(rel < LORENZ_LAMBDA_RELATIVE_BAND, "{}", l.lambda_per_time);
+        let per_time = l.lambda_per_time.unwrap();
+        let rel = (per_time - LORENZ_LAMBDA).abs() / LORENZ_LAMBDA;
+        assert!(rel < LORENZ_LAMBDA_RELATIVE_BAND, "{per_time}");
     }
 
     /// Published Hénon λ₁ per iteration (Sprott 2003).
@@ -697,11 +710,12 @@ mod tests {
         };
         let l = rosenstein(&x, &cfg).unwrap();
         eprintln!(
-            "henon Rosenstein: λ = {:.4} over {:?}: {:?}",
+            "henon Rosenstein: λ = {:?} over {:?}: {:?}",
             l.lambda_per_sample, l.fit_range, l.divergence
         );
-        let rel = (l.lambda_per_sample - HENON_LAMBDA).abs() / HENON_LAMBDA;
-        assert!(rel < HENON_LAMBDA_RELATIVE_BAND, "{}", l.lambda_per_sample);
+        let per_sample = l.lambda_per_sample.unwrap();
+        let rel = (per_sample - HENON_LAMBDA).abs() / HENON_LAMBDA;
+        assert!(rel < HENON_LAMBDA_RELATIVE_BAND, "{per_sample}");
     }
 
     /// Tolerance on λ₁ of a sine, per unit time with Δt = 0.01 (a period of 1.007 time
@@ -732,14 +746,36 @@ mod tests {
             .unwrap(),
         ] {
             eprintln!(
-                "sine {:?}: λ = {:.2e}/time over {:?}, warnings {:?}",
+                "sine {:?}: λ = {:?}/time over {:?}, warnings {:?}",
                 est.method, est.lambda_per_time, est.fit_range, est.warnings
             );
-            assert!(est.lambda_per_time.abs() < SINE_LAMBDA_TOLERANCE);
+            assert!(est.lambda_per_time.unwrap().abs() < SINE_LAMBDA_TOLERANCE);
             assert!(est
                 .warnings
                 .iter()
                 .any(|w| matches!(w, LyapunovWarning::NoExponentialGrowth { .. })));
+        }
+    }
+
+    /// Oracle: independent noise has no deterministic divergence: the separation of
+    /// nearest neighbours jumps to the attractor size within the first step or two (the
+    /// next sample is unrelated to the neighbour's), so the curve has no linear region and
+    /// the rule of the module documentation withholds the exponent (`None` with
+    /// `NoLinearRegion`, as D₂ is withheld without a plateau); the diagnostic slope is kept.
+    #[test]
+    fn noise_has_no_exponent() {
+        let x = white_noise(5000, 3);
+        for est in [
+            rosenstein(&x, &RosensteinConfig::new(3, 1, 30)).unwrap(),
+            kantz(&x, &KantzConfig::new(3, 1, 30)).unwrap(),
+        ] {
+            eprintln!(
+                "noise {:?}: λ = {:?}, diagnostic slope {} over {:?}, warnings {:?}",
+                est.method, est.lambda_per_sample, est.fit_slope, est.fit_range, est.warnings
+            );
+            assert_eq!((est.lambda_per_sample, est.lambda_per_time), (None, None));
+            assert!(est.warnings.contains(&LyapunovWarning::NoLinearRegion));
+            assert!(est.fit_slope.is_finite());
         }
     }
 

@@ -9,7 +9,8 @@
 //! | question | functions | file |
 //! |---|---|---|
 //! | which delay τ? | [`delay_from_autocorrelation`], [`average_mutual_information`] | `delay.rs` |
-//! | which embedding dimension m? | [`false_nearest_neighbours`], [`cao_embedding`], [`smith_criterion`] | `embedding.rs` |
+//! | default delay and Theiler window (measured series or model signal) | [`default_delay`], [`default_theiler`] | `defaults.rs` |
+//! | which embedding dimension m? | [`false_nearest_neighbours`], [`cao_embedding`], [`smith_criterion`], [`smith_criterion_for_embedding`] | `embedding.rs` |
 //! | correlation sum C(r) | [`correlation_sum`] | `correlation.rs` |
 //! | correlation dimension D₂ | [`correlation_dimension`], [`correlation_dimension_scan`] | `dimension.rs` |
 //! | largest Lyapunov exponent λ₁ | [`rosenstein`], [`kantz`] | `lyapunov_data.rs` |
@@ -29,6 +30,7 @@
 //! function panics on bad input or returns a NaN.
 
 pub mod correlation;
+pub mod defaults;
 pub mod delay;
 pub mod dimension;
 mod divergence_fit;
@@ -43,17 +45,21 @@ pub(crate) mod testdata;
 pub use correlation::{
     correlation_sum, log_spaced_radii, CorrelationSum, CorrelationSumConfig, Radii,
 };
+pub use defaults::{
+    default_delay, default_theiler, DelayChoice, DelayRule, SeriesOrigin, TheilerChoice,
+    TheilerRule,
+};
 pub use delay::{
-    autocorrelation, average_mutual_information, delay_from_autocorrelation, AutocorrelationDelay,
-    HistogramBins, MutualInformation,
+    autocorrelation, average_mutual_information, delay_from_autocorrelation,
+    first_minimum_of_mutual_information, AutocorrelationDelay, HistogramBins, MutualInformation,
 };
 pub use dimension::{
     correlation_dimension, correlation_dimension_scan, fit_correlation_dimension,
     CorrelationDimension, DimensionScan, DimensionWarning, ScalingRegionConfig,
 };
 pub use embedding::{
-    cao_embedding, false_nearest_neighbours, smith_criterion, CaoConfig, CaoEmbedding,
-    EmbeddingWarning, FalseNearestNeighbours, FnnConfig, SmithCriterion,
+    cao_embedding, false_nearest_neighbours, smith_criterion, smith_criterion_for_embedding,
+    CaoConfig, CaoEmbedding, EmbeddingWarning, FalseNearestNeighbours, FnnConfig, SmithCriterion,
 };
 pub use lyapunov_data::{
     kantz, rosenstein, DivergenceFit, KantzConfig, KantzRadius, LyapunovFromData, LyapunovMethod,
