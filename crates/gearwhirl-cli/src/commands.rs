@@ -1,7 +1,7 @@
 //! The subcommands.
 
 use crate::output::OutDir;
-use crate::series::NamedSeries;
+use crate::series::Signal;
 use crate::{figures, progress, ContinuationArg, Failure, StudyArgs};
 use gearwhirl::analysis::bifurcation::{
     fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
@@ -65,17 +65,6 @@ pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     let raw = raw.with_sets(&sets)?;
     let study = raw.validate()?;
     let text = toml::to_string(&study.raw).map_err(|e| Failure::Compute(e.to_string()))?;
-    if let Some(t) = args.threads {
-        if t == 0 {
-            return Err(Failure::Input(
-                "--threads = 0 is out of range: allowed >= 1".into(),
-            ));
-        }
-        // Ignore the error of a second initialisation (only in tests).
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global();
-    }
     Ok((study, text))
 }
 
@@ -1111,17 +1100,17 @@ fn lyapunov_with<M: RotorModel<N>, const N: usize, const N2: usize>(
 
 /// Simulates the study's operating point and returns the recorded series of `names`
 /// (name, samples, sample interval in τ, unit).
-pub(crate) fn simulated_signals(
-    study: &Study,
-    names: &[&str],
-) -> Result<Vec<NamedSeries>, Failure> {
+/// The signals `names` of a `simulate` run of the study's model, sampled every
+/// `output.series_every` output steps (so one revolution is
+/// `⌈steps_per_revolution / every⌉` samples: their origin for the time-series defaults).
+pub(crate) fn simulated_signals(study: &Study, names: &[&str]) -> Result<Vec<Signal>, Failure> {
     with_model!(study, simulated_signals_with(study, names))
 }
 
 fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
     study: &Study,
     names: &[&str],
-) -> Result<Vec<NamedSeries>, Failure> {
+) -> Result<Vec<Signal>, Failure> {
     let model: M = study.build()?;
     let mut settings = study.response;
     settings.record_series = true;
@@ -1135,11 +1124,21 @@ fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
     }
     let series = r.series.expect("recorded");
     let dt = settings.step() * series.every as f64;
+    let origin = gearwhirl::analysis::timeseries::SeriesOrigin::model(
+        settings.steps_per_revolution,
+        series.every,
+    );
     let owned: Vec<String> = names.iter().map(|s| s.to_string()).collect();
     Ok(indices::<M, N>(&owned)
         .into_iter()
         .zip(names)
-        .map(|(i, n)| (n.to_string(), series.column(i), dt, "unit τ".to_string()))
+        .map(|(i, n)| Signal {
+            name: n.to_string(),
+            values: series.column(i),
+            sample_interval: dt,
+            unit: "unit τ".to_string(),
+            origin,
+        })
         .collect())
 }
 

@@ -409,27 +409,30 @@ pub fn diagnostics(
             .zip(&ro.divergence)
             .map(|(&k, &y)| (k as f64 * dt, y))
             .collect();
-        let (a, b) = ro.fit_range;
-        let fit: Vec<(f64, f64)> = curve
-            .iter()
-            .copied()
-            .filter(|(t, _)| *t >= a as f64 * dt - 1e-12 && *t <= b as f64 * dt + 1e-12)
-            .collect();
+        // The fit is drawn only when it is an estimate (a linear region was found).
+        let fit: Vec<(f64, f64)> = match ro.lambda_per_time {
+            Some(_) => {
+                let (a, b) = ro.fit_range;
+                curve
+                    .iter()
+                    .copied()
+                    .filter(|(t, _)| *t >= a as f64 * dt - 1e-12 && *t <= b as f64 * dt + 1e-12)
+                    .collect()
+            }
+            None => Vec::new(),
+        };
+        let title = match ro.lambda_per_time {
+            Some(l) => format!("{sig}: λ₁ = {l:.4} per unit τ (Rosenstein)"),
+            None => format!("{sig}: no λ₁ (no linear region; see warnings)"),
+        };
         panels.push(
-            Panel::new(
-                format!(
-                    "{sig}: λ₁ = {:.4} per unit τ (Rosenstein)",
-                    ro.lambda_per_time
+            Panel::new(title, "time τ", "⟨ln divergence⟩")
+                .with_series(Series::line("", curve).with_color(colors::BLUE))
+                .with_series(
+                    Series::points("fit", fit)
+                        .with_color(colors::RED)
+                        .with_marker(Marker::Dot),
                 ),
-                "time τ",
-                "⟨ln divergence⟩",
-            )
-            .with_series(Series::line("", curve).with_color(colors::BLUE))
-            .with_series(
-                Series::points("fit", fit)
-                    .with_color(colors::RED)
-                    .with_marker(Marker::Dot),
-            ),
         );
     }
     let conv: Vec<(f64, f64)> = system

@@ -38,7 +38,8 @@ pub struct StudyArgs {
     /// Print one JSON summary object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Worker threads for parallel work (default: all cores).
+    /// Worker threads for parallel work (default: all cores). Applies to every command:
+    /// the global thread pool is configured once, before any work.
     #[arg(long)]
     pub threads: Option<usize>,
 }
@@ -55,8 +56,9 @@ pub struct DataOpts {
     /// Embedding dimension m (default 4).
     #[arg(long)]
     pub embedding: Option<usize>,
-    /// Delay in samples (default: first minimum of the mutual information, else the first
-    /// zero of the autocorrelation, else its first 1/e crossing).
+    /// Delay in samples (default for a --data series: the smaller of the first minimum of
+    /// the mutual information and the autocorrelation delay; for a model signal: the
+    /// autocorrelation delay, i.e. its first zero, else its first 1/e crossing).
     #[arg(long)]
     pub delay: Option<usize>,
 }
@@ -152,12 +154,18 @@ enum Command {
         study: StudyArgs,
         #[command(flatten)]
         data: DataOpts,
-        /// Theiler window in samples (default: one mean period of the series).
+        /// Theiler window in samples (default: one mean period of a --data series, one
+        /// revolution for a model signal).
         #[arg(long)]
         theiler: Option<usize>,
+        /// Radii of the correlation sum: COUNT log-spaced radii from LO to HI standard
+        /// deviations of the series, both ends included (0 < LO < HI, COUNT >= 2; default
+        /// 0.01:1:32). The W7 workload uses 0.1:0.5:32.
+        #[arg(long, value_name = "LO:HI:COUNT")]
+        radii: Option<String>,
     },
     /// Delay (autocorrelation, mutual information) and embedding dimension (false nearest
-    /// neighbours) suggestions for a series.
+    /// neighbours) suggestions for a series, or for x_b, x_g, x_r of a simulated model.
     Embed {
         #[command(flatten)]
         study: StudyArgs,
@@ -194,8 +202,45 @@ impl From<gearwhirl::error::InputError> for Failure {
     }
 }
 
+impl Command {
+    /// The `--threads` of the command (every command but `keys` takes the study arguments).
+    fn threads(&self) -> Option<usize> {
+        match self {
+            Command::Simulate { study }
+            | Command::Bifurcation { study, .. }
+            | Command::Run { study, .. }
+            | Command::Lyapunov { study, .. }
+            | Command::Dimension { study, .. }
+            | Command::Embed { study, .. }
+            | Command::Map { study, .. } => study.threads,
+            Command::Keys => None,
+        }
+    }
+}
+
+/// Configures rayon's global pool with `--threads` before any parallel work, for every
+/// command (the library's parallel loops all run on the global pool). Without the flag the
+/// pool keeps rayon's default (one thread per core).
+fn configure_threads(threads: Option<usize>) -> Result<(), Failure> {
+    let Some(t) = threads else {
+        return Ok(());
+    };
+    if t == 0 {
+        return Err(Failure::Input(
+            "--threads = 0 is out of range: allowed >= 1".into(),
+        ));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(t)
+        .build_global()
+        .map_err(|e| Failure::Compute(format!("cannot start {t} worker threads: {e}")))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(f) = configure_threads(cli.command.threads()) {
+        return report(f);
+    }
     let result = match cli.command {
         Command::Simulate { study } => commands::simulate(&study),
         Command::Bifurcation {
@@ -238,12 +283,20 @@ fn main() -> ExitCode {
             study,
             data,
             theiler,
+            radii,
         } => {
             let d = series::DataArgs {
                 data: data.data.as_ref(),
                 column: data.column.as_deref(),
             };
-            series::dimension(&study, &d, data.embedding, data.delay, theiler)
+            series::dimension(
+                &study,
+                &d,
+                data.embedding,
+                data.delay,
+                theiler,
+                radii.as_deref(),
+            )
         }
         Command::Embed {
             study,
@@ -261,11 +314,18 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
-        Err(Failure::Input(m)) => {
+        Err(f) => report(f),
+    }
+}
+
+/// Prints a failure and returns its exit code (2 bad input, 1 computation).
+fn report(f: Failure) -> ExitCode {
+    match f {
+        Failure::Input(m) => {
             eprintln!("error: {m}");
             ExitCode::from(2)
         }
-        Err(Failure::Compute(m)) => {
+        Failure::Compute(m) => {
             eprintln!("error: {m}");
             ExitCode::from(1)
         }

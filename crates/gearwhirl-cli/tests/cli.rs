@@ -399,18 +399,24 @@ fn henon_csv(path: &Path, n: usize) {
     std::fs::write(path, s).unwrap();
 }
 
-/// The time-series commands on a Hénon series: `dimension` gives D₂ = 1.21 ± 0.1 (Grassberger
-/// & Procaccia 1983: 1.21 ± 0.01; a 5 000-point series, m = 2, delay 1, so a looser band), with
-/// the JSON keys `d2`, `fit_range`, `embedding`, `delay`, `theiler`; `embed` has
-/// `delay_autocorrelation`, `delay_mutual_information`, `embedding_fnn` (FNN suggests m = 2
-/// for Hénon); `lyapunov --data` has `mle` and `unit` and is positive (0.419 per iteration).
-/// Bad data (missing column, constant series, malformed file) exits 2.
+/// Published Hénon D₂ (Grassberger & Procaccia 1983: 1.21 ± 0.01 from 15 000 points;
+/// reference-values §1).
+const HENON_D2: f64 = 1.21;
+
+/// The time-series commands on a Hénon series. `dimension` on 15 000 points (as GP 1983), m = 2,
+/// delay 1, no Theiler window (a map), radii 10⁻³ … 1 sd (`--radii 0.001:1:40`, three decades:
+/// reference-values §1 asks for a wide range because the local slopes oscillate) gives
+/// D₂ = `HENON_D2` within `D2_BAND`, with the JSON keys `d2`, `fit_range`, `embedding`, `delay`,
+/// `theiler`, `radii_sd`; `embed` has `delay_autocorrelation`, `delay_mutual_information`,
+/// `embedding_fnn` (FNN suggests m = 2 for Hénon: Kennel et al. 1992); `lyapunov --data` has
+/// `mle` and `unit` and is positive (0.419 per iteration). Bad data (missing column, constant
+/// series, malformed file) and a bad `--radii` exit 2 with nothing on stdout.
 #[test]
 fn time_series_commands_on_henon_data() {
     let dir = tmp("series");
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("henon.csv");
-    henon_csv(&csv, 5000);
+    henon_csv(&csv, 15_000);
     let c = csv.to_str().unwrap();
     let o = run(&[
         "dimension",
@@ -424,6 +430,8 @@ fn time_series_commands_on_henon_data() {
         "1",
         "--theiler",
         "0",
+        "--radii",
+        "0.001:1:40",
         "--json",
     ]);
     assert_eq!(
@@ -434,11 +442,40 @@ fn time_series_commands_on_henon_data() {
     );
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     let d2 = v["d2"].as_f64().unwrap();
-    assert!((d2 - 1.21).abs() < 0.1, "D2 = {d2}");
+    assert!((d2 - HENON_D2).abs() < D2_BAND, "D2 = {d2}");
     assert!(v["fit_range"].as_array().unwrap().len() == 2);
     assert_eq!(v["embedding"], 2);
     assert_eq!(v["delay"], 1);
     assert_eq!(v["theiler"], 0);
+    assert_eq!(v["radii_sd"], serde_json::json!([0.001, 1.0, 40]));
+    assert_eq!(v["radii"].as_array().unwrap().len(), 40);
+    for bad in [
+        "0:1:10",
+        "0.5:0.1:10",
+        "0.1:0.5:1",
+        "0.1:0.5",
+        "a:b:c",
+        "0.1:inf:8",
+        "0.1:0.5:5000",
+    ] {
+        let o = run(&[
+            "dimension",
+            "--data",
+            c,
+            "--column",
+            "x",
+            "--radii",
+            bad,
+            "--json",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("--radii") && err.contains("0 < LO < HI"),
+            "{bad}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{bad}");
+    }
 
     let o = run(&["embed", "--data", c, "--column", "x", "--json"]);
     assert_eq!(
@@ -513,22 +550,23 @@ fn time_series_commands_on_henon_data() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// The `diagnostics` analysis writes the D₂ and Lyapunov figures with the orbit/spectrum set,
-/// and reports per signal `d2` (or null with a warning), `fit_range`, `mle_rosenstein`, and the
-/// model's `mle` with its unit. At s = 0.33 the model's exponent is positive (chaotic window of
-/// the default set; 1.16 per unit τ in the full-length run): asserted by sign only (short run).
-#[test]
-fn diagnostics_analysis_writes_dimension_and_lyapunov_figures() {
-    let dir = tmp("diag");
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("study.toml");
+/// A `diagnostics` study at speed ratio `s` with `transient` + `recorded` revolutions.
+fn diagnostics_study(dir: &Path, s: f64, transient: u32, recorded: u32, signals: &str) -> PathBuf {
+    let study = dir.join(format!("study-{s}.toml"));
     std::fs::write(
         &study,
-        "preset = \"water-gear-rotor\"\n[model]\nspeed_ratio = 0.33\n[integration]\ntransient_revolutions = 100\nrecorded_revolutions = 20\n\
-         [[analysis]]\nkind = \"diagnostics\"\nsignals = [\"x_b\", \"x_r\"]\n",
+        format!(
+            "preset = \"water-gear-rotor\"\n[model]\nspeed_ratio = {s}\n[integration]\n\
+             transient_revolutions = {transient}\nrecorded_revolutions = {recorded}\n\
+             [[analysis]]\nkind = \"diagnostics\"\nsignals = [{signals}]\n"
+        ),
     )
     .unwrap();
-    let out = dir.join("out");
+    study
+}
+
+/// Runs `run STUDY --out OUT --json` and returns the first analysis of the summary.
+fn run_first_analysis(study: &Path, out: &Path) -> Value {
     let o = run(&[
         "run",
         study.to_str().unwrap(),
@@ -543,15 +581,56 @@ fn diagnostics_analysis_writes_dimension_and_lyapunov_figures() {
         String::from_utf8_lossy(&o.stderr)
     );
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
-    let a = &v["analyses"][0];
+    v["analyses"][0].clone()
+}
+
+/// The project's band on a D₂ estimate (reference-values §1, test design 4: "assert D₂ within
+/// ±0.05").
+const D2_BAND: f64 = 0.05;
+
+/// The `diagnostics` analysis at the period-1 point s = 1.0 (the stroboscopic section is a fixed
+/// point there: `simulate_json_has_status_and_poincare`), against the oracles of a limit cycle:
+/// - each signal traces a closed curve, so D₂ = 1 (the sine test's oracle), within `D2_BAND`;
+/// - neighbours on a periodic orbit do not separate: Rosenstein reports the specific warning
+///   "no exponential divergence" (the curve rises by less than `min_growth` = 1) and its
+///   whole-curve slope is bounded by that rise: a least-squares slope over K steps of a curve
+///   whose range is below 1 is below 1.5/K per sample (the extreme is a unit step at K/2), i.e.
+///   1.5/(K·Δτ) per unit τ;
+/// - the model's Benettin exponent is negative (a stable cycle);
+///
+/// and the figures are written.
+#[test]
+fn diagnostics_of_a_period_one_orbit() {
+    let dir = tmp("diag1");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = diagnostics_study(&dir, 1.0, 300, 20, "\"x_b\", \"x_g\", \"x_r\"");
+    let out = dir.join("out");
+    let a = run_first_analysis(&study, &out);
     assert_eq!(a["kind"], "diagnostics");
-    assert!(a["mle"].as_f64().unwrap() > 0.0);
+    assert!(a["mle"].as_f64().unwrap() < 0.0, "{}", a["mle"]);
     assert!(a["unit"].as_str().unwrap().contains("τ"));
+    // 20 revolutions of 600 samples: K = min(12 000/20, 500) steps of Δτ = 2π/600.
+    let slope_bound = 1.5 / (500.0 * std::f64::consts::TAU / 600.0);
     let sigs = a["signals"].as_array().unwrap();
-    assert_eq!(sigs.len(), 2);
+    assert_eq!(sigs.len(), 3);
     for s in sigs {
-        assert!(s["d2"].is_f64() || !s["warnings"].as_array().unwrap().is_empty());
-        assert!(s["mle_rosenstein"].is_f64());
+        let d2 = s["d2"].as_f64().unwrap_or_else(|| panic!("{s}"));
+        assert!((d2 - 1.0).abs() < D2_BAND, "{}: D2 = {d2}", s["signal"]);
+        let warnings: Vec<&str> = s["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w.as_str().unwrap())
+            .collect();
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.starts_with("Rosenstein") && w.contains("no exponential divergence")),
+            "{warnings:?}"
+        );
+        let l = s["mle_rosenstein"].as_f64().unwrap();
+        assert!(l.abs() < slope_bound, "{}: {l}", s["signal"]);
+        assert_eq!(s["theiler"], 600, "one revolution");
     }
     for f in [
         "diagnostics-dimension.png",
@@ -560,6 +639,330 @@ fn diagnostics_analysis_writes_dimension_and_lyapunov_figures() {
         "diagnostics-spectrum.png",
     ] {
         assert!(out.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 6, item 3: at s = 0.33 (chaotic: the model's exponent is positive, 1.2 per unit τ in
+/// the full run) the Rosenstein divergence curve of x_b has no linear region. An exponent fitted
+/// to the fallback range (3.33 per τ in the issue, against 1.2 from the equations) must not be
+/// published: `mle_rosenstein` and its per-revolution value are null, with the "no linear
+/// region" warning, as D₂ is null without a plateau.
+#[test]
+fn diagnostics_withhold_an_exponent_without_a_linear_region() {
+    let dir = tmp("diag033");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = diagnostics_study(&dir, 0.33, 100, 20, "\"x_b\"");
+    let a = run_first_analysis(&study, &dir.join("out"));
+    assert!(a["mle"].as_f64().unwrap() > 0.0, "{}", a["mle"]);
+    let s = &a["signals"][0];
+    assert_eq!(s["signal"], "x_b");
+    assert!(
+        s["warnings"].as_array().unwrap().iter().any(|w| {
+            let w = w.as_str().unwrap();
+            w.starts_with("Rosenstein") && w.contains("no linear region")
+        }),
+        "{s}"
+    );
+    assert!(s["mle_rosenstein"].is_null(), "{s}");
+    assert!(s["mle_rosenstein_per_revolution"].is_null(), "{s}");
+    assert!(s["mle_rosenstein_fit_range"].is_null(), "{s}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Writes the first `n` values of the Lorenz x series of `shared/bench/lorenz_data.py`
+/// (σ = 10, ρ = 28, β = 8/3, classical RK4 with dt = 0.01 from (1, 1, 1), 1000 samples
+/// discarded; the stages in the script's order) as a CSV with the header `x`.
+fn lorenz_csv(path: &Path, n: usize) {
+    let f = |s: [f64; 3]| {
+        [
+            10.0 * (s[1] - s[0]),
+            s[0] * (28.0 - s[2]) - s[1],
+            s[0] * s[1] - 8.0 / 3.0 * s[2],
+        ]
+    };
+    let h = 0.01;
+    let mut s = [1.0f64, 1.0, 1.0];
+    let mut text = String::from("x\n");
+    for k in 0..1000 + n {
+        if k >= 1000 {
+            text.push_str(&format!("{:?}\n", s[0]));
+        }
+        let a = f(s);
+        let b = f([0, 1, 2].map(|i| s[i] + 0.5 * h * a[i]));
+        let c = f([0, 1, 2].map(|i| s[i] + 0.5 * h * b[i]));
+        let d = f([0, 1, 2].map(|i| s[i] + h * c[i]));
+        s = [0, 1, 2].map(|i| s[i] + h / 6.0 * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// Runs a command that must succeed and returns its JSON summary.
+fn json_of(args: &[&str]) -> Value {
+    let o = run(args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("one JSON object on stdout")
+}
+
+fn strings(v: &Value) -> Vec<String> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect()
+}
+
+/// Issue 6, item 1: `embed` applies Smith's criterion N ≥ 42^M with the library's M = m − 1 for
+/// a suggested embedding dimension m (an attractor of dimension D needs m > D, so
+/// ⌊D⌋ ≤ m − 1; seed 000 §7.5), not M = m. Lorenz (D ≈ 2.06) is unfolded by m = 3 (Kennel et
+/// al. 1992), so M = 2 and 42² = 1764 samples are needed: 60 000 samples meet it (no warning;
+/// the old command printed "42^3 = 74088"), 1 500 do not (one warning naming 42^2 = 1764).
+#[test]
+fn embed_applies_smith_with_m_minus_one() {
+    let dir = tmp("smith");
+    std::fs::create_dir_all(&dir).unwrap();
+    let long = dir.join("lorenz60k.csv");
+    lorenz_csv(&long, 60_000);
+    let v = json_of(&[
+        "embed",
+        "--data",
+        long.to_str().unwrap(),
+        "--column",
+        "x",
+        "--json",
+    ]);
+    assert_eq!(v["embedding_fnn"], 3);
+    assert_eq!(
+        v["smith"],
+        serde_json::json!({"integer_dimension": 2, "required_samples": 1764.0, "samples": 60000, "met": true})
+    );
+    let w = strings(&v["warnings"]);
+    assert!(!w.iter().any(|w| w.contains("Smith")), "{w:?}");
+
+    let short = dir.join("lorenz1500.csv");
+    lorenz_csv(&short, 1500);
+    let v = json_of(&[
+        "embed",
+        "--data",
+        short.to_str().unwrap(),
+        "--column",
+        "x",
+        "--delay",
+        "10",
+        "--max-dimension",
+        "4",
+        "--json",
+    ]);
+    assert_eq!(v["embedding_fnn"], 3);
+    assert_eq!(v["smith"]["met"], false);
+    let smith: Vec<String> = strings(&v["warnings"])
+        .into_iter()
+        .filter(|w| w.contains("Smith"))
+        .collect();
+    assert_eq!(smith.len(), 1, "{smith:?}");
+    assert!(smith[0].contains("42^2 = 1764"), "{smith:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--threads N` configures the worker pool of every command, also those that read `--data`
+/// and never load a study (it used to be applied only when a study was loaded, so
+/// `dimension --data … --threads 1` ran on every core). Oracle: the pool size the command
+/// reports (rayon's `current_num_threads`) equals N; `--threads 0` exits 2.
+#[test]
+fn threads_flag_sets_the_pool_of_every_command() {
+    let dir = tmp("threads");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("henon.csv");
+    henon_csv(&csv, 2000);
+    let c = csv.to_str().unwrap();
+    for t in ["1", "3"] {
+        for cmd in [
+            vec![
+                "dimension",
+                "--data",
+                c,
+                "--column",
+                "x",
+                "--embedding",
+                "2",
+                "--delay",
+                "1",
+            ],
+            vec![
+                "embed",
+                "--data",
+                c,
+                "--column",
+                "x",
+                "--max-dimension",
+                "3",
+            ],
+            vec![
+                "lyapunov",
+                "--data",
+                c,
+                "--column",
+                "x",
+                "--embedding",
+                "2",
+                "--delay",
+                "1",
+            ],
+        ] {
+            let mut a = cmd.clone();
+            a.extend_from_slice(&["--threads", t, "--json"]);
+            let v = json_of(&a);
+            assert_eq!(v["threads"].to_string(), t, "{a:?}");
+        }
+    }
+    let o = run(&["dimension", "--data", c, "--threads", "0", "--json"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--threads"));
+    assert!(o.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The first lag with a non-positive biased autocorrelation (direct sum).
+fn acf_first_zero(x: &[f64]) -> Option<usize> {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    (1..n / 10).find(|&k| {
+        (0..n - k)
+            .map(|t| (x[t] - mean) * (x[t + k] - mean))
+            .sum::<f64>()
+            <= 0.0
+    })
+}
+
+/// Issue 6, item 2: for the signals of a simulated rotor the default Theiler window is one
+/// revolution and the default delay the autocorrelation delay (seed 000 §7.5; reference-values
+/// §6), and the JSON names the rule. Oracles: one revolution is steps_per_revolution / every
+/// samples (600 at the default 600 steps and every sample; 200 with
+/// `output.series_every = 3`); the delay equals the first zero of the autocorrelation of the same
+/// signal, computed here by a direct sum from the series `simulate` writes. (The mean-period
+/// window was 97–276 samples at s = 0.33, dominated by the mesh frequency.) A `--data` series
+/// keeps the data-driven window (one mean period).
+#[test]
+fn model_signals_default_to_one_revolution_and_the_acf_delay() {
+    let dir = tmp("modeldefaults");
+    let sets = [
+        "--set",
+        "model.speed_ratio=0.33",
+        "--set",
+        "integration.transient_revolutions=100",
+        "--set",
+        "integration.recorded_revolutions=10",
+    ];
+    let mut a = vec!["dimension", "--radii", "0.1:0.5:8", "--json"];
+    a.extend_from_slice(&sets);
+    let v = json_of(&a);
+    let sigs = v["signals"].as_array().unwrap();
+    assert_eq!(sigs.len(), 3);
+    let out = dir.join("sim");
+    let mut s = vec!["simulate", "--out", out.to_str().unwrap()];
+    s.extend_from_slice(&sets);
+    assert_eq!(run(&s).status.code(), Some(0));
+    let npy = out.join("simulate-series.npy");
+    let columns = std::fs::read_to_string(out.join("simulate-series.columns.txt")).unwrap();
+    let names: Vec<&str> = columns.trim().split(',').collect();
+    for sig in sigs {
+        let name = sig["signal"].as_str().unwrap();
+        assert_eq!(sig["theiler"], 600, "{name}");
+        assert_eq!(
+            sig["theiler_rule"], "one revolution (600 samples)",
+            "{name}"
+        );
+        assert_eq!(
+            sig["delay_rule"], "first zero of the autocorrelation",
+            "{name}"
+        );
+        let col = names.iter().position(|c| *c == name).unwrap().to_string();
+        let x = gearwhirl::io::read_series(&npy, Some(&col)).unwrap();
+        assert_eq!(x.len(), 6000);
+        let zero = acf_first_zero(&x).unwrap();
+        assert_eq!(sig["delay"], zero, "{name}");
+        assert_eq!(sig["delay_choice"]["autocorrelation_first_zero"], zero);
+    }
+    let mut a = vec!["dimension", "--radii", "0.1:0.5:8", "--json"];
+    a.extend_from_slice(&sets);
+    a.extend_from_slice(&["--set", "output.series_every=3"]);
+    let v = json_of(&a);
+    assert_eq!(v["theiler"], 200);
+    assert_eq!(v["theiler_rule"], "one revolution (200 samples)");
+    // A measured series: one mean period, and the smaller of the AMI and ACF delays.
+    let csv = dir.join("lorenz.csv");
+    lorenz_csv(&csv, 5000);
+    let v = json_of(&[
+        "dimension",
+        "--data",
+        csv.to_str().unwrap(),
+        "--radii",
+        "0.1:0.5:8",
+        "--json",
+    ]);
+    assert_eq!(
+        v["theiler_rule"],
+        "one mean period (spectral mean frequency)"
+    );
+    assert_eq!(v["delay_rule"], "first minimum of the mutual information");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 6, item 3, for `lyapunov --data`: independent noise has no deterministic divergence
+/// (the nearest neighbours' separation jumps to the attractor size at the first step), so the
+/// divergence curve has no linear region and neither Rosenstein nor Kantz may publish an
+/// exponent: `mle`, `mle_per_sample` and `fit_range` are null, with the "no linear region"
+/// warning (they used to be numbers from the 10–50 % fallback fit).
+#[test]
+fn lyapunov_data_publishes_no_exponent_without_a_linear_region() {
+    let dir = tmp("noise");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("noise.csv");
+    // SplitMix64 uniform samples in [−1, 1).
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut text = String::from("x\n");
+    for _ in 0..5000 {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        text.push_str(&format!(
+            "{:?}\n",
+            (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        ));
+    }
+    std::fs::write(&csv, text).unwrap();
+    for method in ["rosenstein", "kantz"] {
+        let v = json_of(&[
+            "lyapunov",
+            "--data",
+            csv.to_str().unwrap(),
+            "--column",
+            "x",
+            "--embedding",
+            "3",
+            "--delay",
+            "1",
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert!(v["mle"].is_null(), "{method}: {}", v["mle"]);
+        assert!(v["mle_per_sample"].is_null(), "{method}");
+        assert!(v["fit_range"].is_null(), "{method}");
+        assert!(
+            strings(&v["warnings"])
+                .iter()
+                .any(|w| w.contains("no linear region")),
+            "{method}: {}",
+            v["warnings"]
+        );
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
