@@ -209,7 +209,7 @@ pub fn amplitude_spectrum(
     let frequency = (0..bins).map(|k| k as f64 * df).collect();
     let amplitude = (0..bins)
         .map(|k| {
-            let single = k == 0 || (n % 2 == 0 && k == n / 2);
+            let single = k == 0 || (n.is_multiple_of(2) && k == n / 2);
             let factor = if single { 1.0 } else { 2.0 };
             factor * buffer[k].norm() / window_sum
         })

@@ -57,7 +57,7 @@ impl Recorder {
 impl<const N: usize> Observer<N> for Recorder {
     #[inline]
     fn observe(&mut self, n: u64, t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
-        if n >= self.start && (n - self.start) % self.every == 0 {
+        if n >= self.start && (n - self.start).is_multiple_of(self.every) {
             self.times.push(t);
             for &c in &self.components {
                 self.data.push(x[c]);
@@ -103,7 +103,7 @@ impl<const N: usize> Stroboscopic<N> {
 impl<const N: usize> Observer<N> for Stroboscopic<N> {
     #[inline]
     fn observe(&mut self, n: u64, t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
-        if n >= self.start && (n - self.start) % self.steps_per_period == 0 {
+        if n >= self.start && (n - self.start).is_multiple_of(self.steps_per_period) {
             self.times.push(t);
             self.points.push(*x);
         }

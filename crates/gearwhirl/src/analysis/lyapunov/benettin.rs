@@ -148,7 +148,7 @@ impl Accumulator {
     #[inline]
     fn add(&mut self, m: u64, growth: f64) {
         self.sum_log += growth.ln();
-        if m % self.record_every == 0 || m == self.measured {
+        if m.is_multiple_of(self.record_every) || m == self.measured {
             let time = m as f64 * self.interval_time;
             self.convergence.push((time, self.sum_log / time));
         }

@@ -182,7 +182,7 @@ impl<const N: usize> Accumulator<N> {
         for i in 0..N {
             self.sum_log[i] += r[i].ln();
         }
-        if m % self.record_every == 0 || m == self.measured {
+        if m.is_multiple_of(self.record_every) || m == self.measured {
             let time = m as f64 * self.interval_time;
             self.convergence
                 .push((time, self.sum_log.iter().map(|s| s / time).collect()));

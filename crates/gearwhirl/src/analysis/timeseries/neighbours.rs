@@ -48,7 +48,7 @@ impl KdTree {
     /// Builds the tree over the row-major `points` (`points.len() / dim` points, index =
     /// row).
     pub(crate) fn new(points: &[f64], dim: usize, metric: Metric) -> Self {
-        assert!(dim > 0 && points.len() % dim == 0);
+        assert!(dim > 0 && points.len().is_multiple_of(dim));
         let n = points.len() / dim;
         let mut perm: Vec<usize> = (0..n).collect();
         let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
