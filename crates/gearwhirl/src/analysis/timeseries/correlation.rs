@@ -15,25 +15,41 @@
 //! given absolutely or as multiples of the sample standard deviation of the series, or an
 //! explicit increasing list.
 //!
-//! **Method.** Only pairs closer than `r_max` contribute, so the delay vectors are sorted
-//! into a grid on their first `g = min(m, 4)` coordinates with cells of side `h ≥ r_max`
-//! (enlarged when needed so the grid has at most [`MAX_CELLS_PER_VECTOR`]·n cells: memory
-//! stays linear in `n`). Any pair within `r_max` lies in the same or in adjacent cells.
-//! Each vector is paired with the later vectors of its own cell and with the "forward" half
-//! of the `3^g − 1` adjacent cells, so every unordered pair is seen exactly once; in the
-//! row-major cell order these are `1 + (3^{g−1} − 1)/2` contiguous runs of memory (5 for
-//! `g = 3`, 14 for `g = 4`). The vectors are stored column-wise in cell order, and squared
-//! distances are computed 16 at a time in a loop the compiler vectorises (monomorphised for
-//! m ≤ 6). The pairs within `r_max` are queued without a branch (every candidate is
-//! written, only those within `r_max` advance the queue), and the queue is binned in a
-//! branch-free loop: the Theiler test `|i − j| > w` on the original indices, then the bin
-//! from a table indexed by the leading bits of the squared distance plus one comparison.
-//! On the W7 workload (Lorenz x, m = 4) 9 % of the pairs are examined.
+//! **Method.** Only pairs closer than `r_max` contribute (`pair_count.rs`):
+//! - *Pruning coordinates.* With the Euclidean distance the delay vectors are projected on
+//!   the first `g = min(m, 4)` principal directions of their covariance (a unit vector u has
+//!   `|u·(X_i − X_j)| ≤ ‖X_i − X_j‖`, so a pair within `r_max` is within `r_max` in every
+//!   projection); with the maximum norm the first g coordinates are used as they are. The
+//!   projections only prune: every distance is computed from the coordinates.
+//! - *Columns and windows.* Projections 1 … g−1 cut the vectors into columns of a grid
+//!   (cell side `≥ r_max/2` on the first of these axes and `≥ r_max` on the others, enlarged
+//!   when needed so the grid has at most [`MAX_CELLS_PER_VECTOR`]·n cells: memory stays
+//!   linear in `n`); inside a column the vectors are sorted by projection 0. A vector is
+//!   paired with the later vectors of its own column and with the forward half of the
+//!   neighbouring columns (every unordered pair once), each restricted to the window
+//!   `|Δp₀| ≤ r_max` found by two pointers that only move forward. Rounding of the
+//!   projections and of the window bounds is covered by a margin, so no pair within
+//!   `r_max` is missed.
+//! - *Distances.* Consecutive queries of a column are processed in tiles of 8 against the
+//!   union of their windows, so each candidate is read once per tile; squared distances are
+//!   summed in coordinate order from zero, 8 at a time, monomorphised for m ≤ 6 (AVX-512F
+//!   at run time when the CPU has it, identical results; `pair_count/avx512.rs`). The pairs
+//!   within `r_max` are queued without a branch (a compress of the lanes within `r_max`).
+//! - *Binning.* The queue is binned by a table indexed by the leading bits of the squared
+//!   distance, which gives the radii below the bucket and the next radius: one load and one
+//!   comparison per pair.
+//! - *Theiler window.* Up to 256 samples it is applied by subtraction: all pairs are counted,
+//!   then the pairs `0 < j − i ≤ w` are counted directly (`n·w` distances, the same loop) and
+//!   subtracted; larger windows are masked in the distance loop by the original indices.
 //!
-//! **Parallel and deterministic.** The vectors (in cell order) are split into fixed blocks
+//! On the W7 workload (Lorenz x, m = 4, radii to 0.5 sd) 7 % of the pairs are examined, 2.8 %
+//! are within `r_max`.
+//!
+//! **Parallel and deterministic.** The vectors (in column order) are split into fixed blocks
 //! of 512 vectors; rayon processes the blocks, each returns an integer histogram, and
 //! the histograms are summed in block order. Integer counts make the result identical bit
-//! for bit with any number of threads (tested with 1 and 2).
+//! for bit with any number of threads (tested with 1 and 2) and with either distance loop
+//! (tested against brute force with both).
 
 use super::pair_count::pair_histogram;
 use super::{
@@ -286,6 +302,7 @@ pub fn correlation_sum(
 
 #[cfg(test)]
 pub(crate) mod tests {
+    use super::super::pair_count::THEILER_SUBTRACT_MAX;
     use super::super::testdata::{lorenz_x, white_noise};
     use super::*;
 
@@ -372,10 +389,39 @@ pub(crate) mod tests {
         assert_eq!(s.c[1], 4.0 * nf / (nf * (nf - 1.0)));
     }
 
+    /// The cumulative counts of both distance loops (the portable one and the best the CPU
+    /// has, e.g. AVX-512), for the settings `cfg` and the radii of `sum`.
+    fn counts_of_both_loops(
+        series: &[f64],
+        cfg: &CorrelationSumConfig,
+        sum: &CorrelationSum,
+    ) -> [Vec<u64>; 2] {
+        use super::super::pair_count::{pair_histogram_with, Isa};
+        [Isa::Best, Isa::Portable].map(|isa| {
+            let (m, tau, n, w) = (cfg.dimension, cfg.delay, sum.vectors, sum.theiler);
+            let h = match cfg.metric {
+                Metric::Euclidean => {
+                    pair_histogram_with::<false>(series, m, tau, n, w, &sum.radii, isa)
+                }
+                Metric::Maximum => {
+                    pair_histogram_with::<true>(series, m, tau, n, w, &sum.radii, isa)
+                }
+            };
+            h.iter()
+                .scan(0u64, |c, &x| {
+                    *c += x;
+                    Some(*c)
+                })
+                .collect()
+        })
+    }
+
     /// Oracle: brute force over all pairs (exact integer agreement), for several
-    /// dimensions (grids of 1 to 4 axes; m = 8 takes the general, not monomorphised,
-    /// kernel), both metrics, Theiler windows and radii that
-    /// make the grid both fine and coarse.
+    /// dimensions (0 to 3 column axes; m = 8 and 10 take the general, not monomorphised,
+    /// kernel, and m = 10 the vector loop's path beyond eight coordinates), both metrics,
+    /// radii that make the grid both fine and coarse, Theiler windows of both treatments
+    /// (subtracted up to `THEILER_SUBTRACT_MAX`, masked above), and both distance loops
+    /// (portable, and the CPU's vector loop when it has one).
     #[test]
     fn grid_counts_equal_brute_force() {
         let lorenz = lorenz_x(3000);
@@ -384,10 +430,18 @@ pub(crate) mod tests {
             (&lorenz, 1, 1, 0, 0.001, 0.5),
             (&lorenz, 2, 10, 30, 0.01, 0.3),
             (&lorenz, 4, 19, 100, 0.1, 0.5),
+            (&lorenz, 4, 19, 100, 0.01, 1.0),
             (&lorenz, 5, 7, 3, 0.05, 2.0),
             (&noise, 3, 1, 0, 1e-4, 1e-2),
             (&noise, 6, 2, 5, 0.1, 3.0),
             (&noise, 8, 1, 2, 0.5, 4.0),
+            (&noise, 10, 1, 2, 0.8, 5.0),
+            // Theiler windows above THEILER_SUBTRACT_MAX: masked inside the distance loop.
+            (&lorenz, 4, 19, THEILER_SUBTRACT_MAX + 1, 0.01, 1.0),
+            (&lorenz, 1, 1, 700, 0.001, 0.5),
+            (&noise, 8, 1, 400, 0.5, 4.0),
+            // The longest window with an admissible pair: one pair, (0, n − 1).
+            (&noise, 2, 1, 1497, 0.1, 100.0),
         ] {
             for metric in [Metric::Euclidean, Metric::Maximum] {
                 let cfg = CorrelationSumConfig {
@@ -400,6 +454,9 @@ pub(crate) mod tests {
                 let s = correlation_sum(series, &cfg).unwrap();
                 let want = brute_force_counts(series, m, tau, w, &s.radii, metric);
                 assert_eq!(s.counts, want, "m = {m}, tau = {tau}, w = {w}, {metric:?}");
+                for got in counts_of_both_loops(series, &cfg, &s) {
+                    assert_eq!(got, want, "m = {m}, tau = {tau}, w = {w}, {metric:?}");
+                }
             }
         }
     }
@@ -429,6 +486,9 @@ pub(crate) mod tests {
             let s = correlation_sum(&x, &cfg).unwrap();
             let want = brute_force_counts(&x, 3, 9, 7, &radii, Metric::Euclidean);
             assert_eq!(s.counts, want, "{radii:?}");
+            for got in counts_of_both_loops(&x, &cfg, &s) {
+                assert_eq!(got, want, "{radii:?}");
+            }
         }
     }
 
@@ -436,7 +496,8 @@ pub(crate) mod tests {
     /// python3 bench/lorenz_data.py /tmp/lorenz_x.txt; /tmp/gp /tmp/lorenz_x.txt 60000 100 19`
     /// printed these cumulative counts (pairs = 1790562403, sd = 7.9221033419326954,
     /// D2 = 2.008911). Exact equality: same series bit for bit, same radii formula, same
-    /// pair set and the same summation order of the squared distance.
+    /// pair set and the same summation order of the squared distance; for both distance
+    /// loops (portable and vector).
     #[test]
     fn w7_counts_equal_the_c_program() {
         const C_COUNTS: [u64; 32] = [
@@ -447,6 +508,9 @@ pub(crate) mod tests {
         ];
         let x = lorenz_x(60_000);
         let s = correlation_sum(&x, &w7_config()).unwrap();
+        for got in counts_of_both_loops(&x, &w7_config(), &s) {
+            assert_eq!(got, C_COUNTS.to_vec());
+        }
         assert_eq!(s.pairs, 1_790_562_403);
         assert_eq!(validate_series(&x).unwrap().sd, 7.9221033419326954);
         assert_eq!(s.radii[0], 7.92210334193269583e-01);
@@ -454,21 +518,43 @@ pub(crate) mod tests {
         assert_eq!(s.counts, C_COUNTS.to_vec());
     }
 
-    /// Timing of the W7 correlation sum (manual: `RAYON_NUM_THREADS=1 cargo test --release
-    /// -p gearwhirl --lib w7_timing -- --ignored --nocapture`).
+    /// Timing of the W7 pair count with both distance loops, best and median of 7 runs, and
+    /// the work counters of the portable loop (manual: `RAYON_NUM_THREADS=1 cargo test
+    /// --release -p gearwhirl --lib w7_timing -- --ignored --nocapture`).
     #[test]
     #[ignore = "timing, not a check"]
     fn w7_timing() {
+        use super::super::pair_count::stats::{CANDIDATES, KEPT};
+        use super::super::pair_count::{pair_histogram_with, Isa};
+        use std::sync::atomic::Ordering::Relaxed;
         let x = lorenz_x(60_000);
-        let cfg = w7_config();
-        for _ in 0..3 {
-            let t = std::time::Instant::now();
-            let s = correlation_sum(&x, &cfg).unwrap();
-            eprintln!(
-                "W7 correlation sum: {:.3} s ({})",
-                t.elapsed().as_secs_f64(),
-                s.counts[31]
-            );
+        let sd = validate_series(&x).unwrap().sd;
+        let n = delay_vector_count(x.len(), 4, 19);
+        for (lo, hi) in [(0.1, 0.5), (0.01, 1.0)] {
+            let radii = Radii::RelativeToSd { lo, hi, count: 32 }
+                .resolve(sd)
+                .unwrap();
+            for isa in [Isa::Best, Isa::Portable] {
+                CANDIDATES.store(0, Relaxed);
+                KEPT.store(0, Relaxed);
+                let mut times: Vec<f64> = (0..7)
+                    .map(|_| {
+                        let t = std::time::Instant::now();
+                        let h = pair_histogram_with::<false>(&x, 4, 19, n, 100, &radii, isa);
+                        assert!(h[31] > 0);
+                        t.elapsed().as_secs_f64()
+                    })
+                    .collect();
+                times.sort_by(f64::total_cmp);
+                eprintln!(
+                    "radii {lo}..{hi} sd, {isa:?}: best {:.3} s, median {:.3} s; per run {} \
+                     candidates (portable loop only), {} binned",
+                    times[0],
+                    times[3],
+                    CANDIDATES.load(Relaxed) / 7,
+                    KEPT.load(Relaxed) / 7
+                );
+            }
         }
     }
 
@@ -492,17 +578,25 @@ pub(crate) mod tests {
     #[test]
     fn identical_with_one_and_two_threads() {
         let x = lorenz_x(20_000);
-        let cfg = w7_config();
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| correlation_sum(&x, &cfg).unwrap())
-        };
-        let (one, two) = (run(1), run(2));
-        assert_eq!(one, two);
-        assert!(one.counts[31] > 0);
+        for cfg in [
+            w7_config(),
+            // The default radii and a masked (large) Theiler window.
+            CorrelationSumConfig {
+                theiler: TheilerWindow::Fixed(600),
+                ..CorrelationSumConfig::new(4, 19)
+            },
+        ] {
+            let run = |threads: usize| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| correlation_sum(&x, &cfg).unwrap())
+            };
+            let (one, two) = (run(1), run(2));
+            assert_eq!(one, two);
+            assert!(one.counts[31] > 0);
+        }
     }
 
     /// Oracle: the error rules of the module documentation.
