@@ -403,13 +403,20 @@ fn henon_csv(path: &Path, n: usize) {
 /// reference-values §1).
 const HENON_D2: f64 = 1.21;
 
+/// Published Hénon λ₁ per iteration (Sprott 2003; reference-values §1).
+const HENON_LAMBDA: f64 = 0.41922;
+/// Relative band on λ₁ from data: the library's band for the same estimators (issue 3's
+/// ±10 %, `lyapunov_data.rs`); the curve of a map saturates within ~15 steps, so only a
+/// handful of points are fitted.
+const HENON_LAMBDA_BAND: f64 = 0.10;
+
 /// The time-series commands on a Hénon series. `dimension` on 15 000 points (as GP 1983), m = 2,
 /// delay 1, no Theiler window (a map), radii 10⁻³ … 1 sd (`--radii 0.001:1:40`, three decades:
 /// reference-values §1 asks for a wide range because the local slopes oscillate) gives
 /// D₂ = `HENON_D2` within `D2_BAND`, with the JSON keys `d2`, `fit_range`, `embedding`, `delay`,
 /// `theiler`, `radii_sd`; `embed` has `delay_autocorrelation`, `delay_mutual_information`,
-/// `embedding_fnn` (FNN suggests m = 2 for Hénon: Kennel et al. 1992); `lyapunov --data` has
-/// `mle` and `unit` and is positive (0.419 per iteration). Bad data (missing column, constant
+/// `embedding_fnn` (FNN suggests m = 2 for Hénon: Kennel et al. 1992); `lyapunov --data`
+/// (Rosenstein and Kantz) has `mle` and `unit`, within `HENON_LAMBDA_BAND` of `HENON_LAMBDA`. Bad data (missing column, constant
 /// series, malformed file) and a bad `--radii` exit 2 with nothing on stdout.
 #[test]
 fn time_series_commands_on_henon_data() {
@@ -508,7 +515,11 @@ fn time_series_commands_on_henon_data() {
         String::from_utf8_lossy(&o.stderr)
     );
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(v["mle"].as_f64().unwrap() > 0.2, "{}", v["mle"]);
+    let l = v["mle"].as_f64().unwrap();
+    assert!(
+        (l - HENON_LAMBDA).abs() < HENON_LAMBDA_BAND * HENON_LAMBDA,
+        "{l}"
+    );
     assert_eq!(v["unit"], "per sample");
     let o = run(&[
         "lyapunov",
@@ -531,7 +542,11 @@ fn time_series_commands_on_henon_data() {
         String::from_utf8_lossy(&o.stderr)
     );
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(v["mle"].as_f64().unwrap() > 0.2, "Kantz {}", v["mle"]);
+    let l = v["mle"].as_f64().unwrap();
+    assert!(
+        (l - HENON_LAMBDA).abs() < HENON_LAMBDA_BAND * HENON_LAMBDA,
+        "Kantz {l}"
+    );
     assert!(v["method"].as_str().unwrap().starts_with("Kantz"));
 
     let o = run(&["dimension", "--data", c, "--column", "nope", "--json"]);

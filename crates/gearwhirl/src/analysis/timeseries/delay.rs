@@ -321,11 +321,14 @@ mod tests {
         }
     }
 
-    /// Tolerance on the AMI minimum of a sine, in samples: by symmetry the exact AMI of a
-    /// sine is symmetric about P/4 (I(P/2 − k) = I(k)), so its minimum is at P/4 = 25.2;
-    /// the histogram estimate is flat near the minimum (its values at 23–27 differ by
-    /// < 0.005 nats), which can move the discrete minimum by a sample or two.
-    const AMI_MINIMUM_TOLERANCE_SAMPLES: f64 = 2.0;
+    /// Tolerance on the AMI minimum of a sine, in samples: the pairs (sin θ, sin(θ + ωk)) at
+    /// lag P/2 − k are those at lag k with the first coordinate reflected, u → −u, and the
+    /// linear-binning histogram over the (symmetric) range of a sine is invariant under that
+    /// reflection, so the estimated AMI is symmetric about P/4 = 25.18 and its minimum over the
+    /// integers is at one of the two lags bracketing P/4 (25 or 26): within one sample. (The
+    /// sampled range is symmetric only to O((2π/P)²) ≈ 0.4 %, too little to move a minimum by
+    /// a lag.)
+    const AMI_MINIMUM_TOLERANCE_SAMPLES: f64 = 1.0;
 
     /// Oracle: the AMI of a sine has its first minimum at a quarter period (see the
     /// tolerance).
@@ -360,14 +363,11 @@ mod tests {
             .all(|&v| (0.0..NOISE_AMI_BOUND).contains(&v)));
     }
 
-    /// Accepted first AMI minimum of Lorenz x at dt = 0.01: 19 ± 5 samples, a band around
-    /// the yardstick's delay (a consistency check, so it is wide).
-    const LORENZ_AMI_RANGE: std::ops::RangeInclusive<usize> = 14..=24;
-
-    /// Oracle (consistency, not a published value): the first AMI minimum of the Lorenz x
-    /// series at dt = 0.01 lies near the delay of the W7 yardstick (19 samples) and far
-    /// before the ACF's first zero (≈ 318 samples: the slow switching between the lobes
-    /// keeps x correlated).
+    /// Oracle (the property the default-delay rule relies on, `defaults.rs`): for the Lorenz
+    /// x series at dt = 0.01 the autocorrelation stays high across the slow switching between
+    /// the lobes, so its first zero comes many correlation times late (≈ 318 samples on
+    /// 20 000 samples), and the first AMI minimum precedes even its first 1/e crossing: the
+    /// "smaller of the two" rule picks the AMI here. Exact comparisons of integers.
     #[test]
     fn ami_of_lorenz() {
         let x = lorenz_x(20_000);
@@ -378,7 +378,12 @@ mod tests {
             mi.first_minimum, acf.first_one_over_e, acf.first_zero
         );
         let k = mi.first_minimum.unwrap();
-        assert!(LORENZ_AMI_RANGE.contains(&k), "{k}");
+        let e = acf.first_one_over_e.unwrap();
+        assert!(
+            k < e && e < acf.first_zero.unwrap(),
+            "{k}, {e}, {:?}",
+            acf.first_zero
+        );
     }
 
     /// Oracle: the full curve of `average_mutual_information` (exact equality: the same

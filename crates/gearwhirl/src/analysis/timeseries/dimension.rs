@@ -365,10 +365,10 @@ mod tests {
     /// order from its single-pass sums by rounding only.
     const GP_C_D2_TOLERANCE: f64 = 1e-6;
 
-    /// Oracle: GP 1983 give D₂ = 2.05 ± 0.01 for Lorenz (reference-values §1); the issue's
-    /// band is ±0.1 (`LORENZ_D2_BAND`). On the W7 data (60 000 samples, m = 4, τ = 19,
-    /// w = 100) the radii span 0.1–0.5 sd only (0.7 decade), so the plateau covers the
-    /// whole range; the same data also reproduce `gp.c`'s slope (2.008911).
+    /// Oracle: GP 1983 give D₂ = 2.05 ± 0.01 for Lorenz (reference-values §1), within
+    /// `D2_BAND`. On the W7 data (60 000 samples, m = 4, τ = 19, w = 100) the radii span
+    /// 0.1–0.5 sd only (0.7 decade), so the plateau covers the whole range; the same data also
+    /// reproduce `gp.c`'s slope (2.008911) within `GP_C_D2_TOLERANCE`.
     #[test]
     fn lorenz_w7_dimension() {
         let x = lorenz_x(60_000);
@@ -378,18 +378,20 @@ mod tests {
             d.d2, d.fit_range, d.global_slope, d.warnings
         );
         assert!((d.global_slope.unwrap() - 2.008911).abs() < GP_C_D2_TOLERANCE);
-        assert!((d.d2.unwrap() - LORENZ_D2).abs() < LORENZ_D2_BAND);
+        assert!((d.d2.unwrap() - LORENZ_D2).abs() < D2_BAND);
     }
 
     /// Published Lorenz D₂ (Grassberger & Procaccia 1983).
     const LORENZ_D2: f64 = 2.05;
-    /// The issue's band on the Lorenz D₂ estimate: ±0.1 covers the finite-N bias of a
-    /// 60 000-point record and the choice of scaling region.
-    const LORENZ_D2_BAND: f64 = 0.1;
+    /// The project's band on every D₂ estimate against a published value: reference-values
+    /// §1, test design 4 ("assert D₂ within ±0.05, fitted over at least 1.5 decades of r").
+    /// The published uncertainties (±0.01 for Lorenz and Hénon) are for longer records and
+    /// hand-picked scaling regions; ±0.05 is the stated allowance for an automatic fit.
+    const D2_BAND: f64 = 0.05;
 
-    /// Oracle: as `lorenz_w7_dimension`, with radii over 1.7 decades (0.01–0.5 sd),
-    /// automatic scaling-region detection, m = 3 … 5 and the data-driven Theiler window;
-    /// D₂ saturates within the ±0.1 band. (The default radii reach 1 sd, where the
+    /// Oracle: as `lorenz_w7_dimension`, with radii over 1.7 decades (0.01–0.5 sd: the
+    /// 1.5 decades of reference-values §1), automatic scaling-region detection, m = 3 … 5 and
+    /// the data-driven Theiler window; the saturated D₂ is within `D2_BAND` of `LORENZ_D2`. (The default radii reach 1 sd, where the
     /// correlation sum costs about four times as much; the plateau ends near 0.3 sd anyway.)
     #[test]
     fn lorenz_dimension_automatic() {
@@ -413,17 +415,16 @@ mod tests {
             eprintln!("  local slopes {:?}", e.local_slopes);
         }
         let d2 = scan.saturated_d2.unwrap();
-        assert!((d2 - LORENZ_D2).abs() < LORENZ_D2_BAND, "{d2}");
+        assert!((d2 - LORENZ_D2).abs() < D2_BAND, "{d2}");
     }
 
     /// Published Hénon D₂ (Grassberger & Procaccia 1983, 1.21 ± 0.01 from 15 000 points).
     const HENON_D2: f64 = 1.21;
-    /// The issue's band: ±0.05 (the local slopes oscillate with the attractor's
-    /// lacunarity, so the fit must span a wide range of r).
-    const HENON_D2_BAND: f64 = 0.05;
 
     /// Oracle: Hénon x series, 15 000 points as GP 1983, m = 2, τ = 1, w = 0 (a map: no
-    /// temporal correlation to exclude), radii 10⁻³ … 1 sd.
+    /// temporal correlation to exclude), radii 10⁻³ … 1 sd (three decades: the local slopes
+    /// oscillate with the lacunarity, reference-values §1); D₂ within `D2_BAND` of
+    /// `HENON_D2`.
     #[test]
     fn henon_dimension() {
         let x = henon_x(15_000);
@@ -442,12 +443,15 @@ mod tests {
             d.d2, d.fit_range, d.warnings, d.local_slopes
         );
         let d2 = d.d2.unwrap();
-        assert!((d2 - HENON_D2).abs() < HENON_D2_BAND, "{d2}");
+        assert!((d2 - HENON_D2).abs() < D2_BAND, "{d2}");
     }
 
-    /// Tolerance on the D₂ of a sine (a closed curve, D₂ = 1): curvature of the circle
-    /// lowers C below the straight-line value by O((r/R)²), < 1 % over the fitted radii.
-    const SINE_D2_TOLERANCE: f64 = 0.05;
+    /// Tolerance on the D₂ of a sine (a closed curve, D₂ = 1): the project's D₂ band
+    /// (`D2_BAND`, reference-values §1). The deterministic error is far smaller: on a circle of
+    /// radius R the arc within a chord r has length 2R·asin(r/2R) = r(1 + r²/24R² + …), so the
+    /// slope of ln C against ln r exceeds 1 by about r²/12R², below 2 % at the largest fitted
+    /// radius (0.5 sd = 0.35 R).
+    const SINE_D2_TOLERANCE: f64 = D2_BAND;
 
     /// Oracle: a sine embedded with a quarter-period delay is a circle, D₂ = 1.
     #[test]

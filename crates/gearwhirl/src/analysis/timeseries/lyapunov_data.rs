@@ -718,12 +718,22 @@ mod tests {
         assert!(rel < HENON_LAMBDA_RELATIVE_BAND, "{per_sample}");
     }
 
-    /// Tolerance on λ₁ of a sine, per unit time with Δt = 0.01 (a period of 1.007 time
-    /// units): neighbours on a periodic orbit keep their separation, so the curve is flat
-    /// up to the quasi-periodic beating of the sampling grid; 1 % of the Lorenz exponent.
-    const SINE_LAMBDA_TOLERANCE: f64 = 0.01;
+    /// Bound on λ₁ of the sine of `sine_has_zero_exponent` per unit time. Embedded with m = 2
+    /// and τ = 25 samples (phase φ = 2π·25/100.7), the sine traces the ellipse
+    /// (sin θ, sin(θ + φ)), with axes in the ratio ρ = √((1 + |cos φ|)/(1 − |cos φ|)) = 1.011.
+    /// Two points of it at a phase difference δ keep the separation 2 sin(δ/2)·|r′| with
+    /// |r′| between the axes, so every log separation (and every log mean separation of a
+    /// Kantz neighbourhood) stays within ln ρ of its start: the curve's range is at most
+    /// ln ρ, and the least-squares slope of a curve of range R over K steps is at most 1.5R/K
+    /// (a step at K/2). Per unit time, with K = 300 and Δt = 0.01: 1.5·ln ρ/(K·Δt) = 0.0055.
+    fn sine_lambda_bound() -> f64 {
+        let c = (std::f64::consts::TAU * 25.0 / 100.7).cos().abs();
+        let rho = ((1.0 + c) / (1.0 - c)).sqrt();
+        1.5 * rho.ln() / (300.0 * 0.01)
+    }
 
-    /// Oracle: a periodic signal has λ₁ = 0; the estimator reports no exponential growth.
+    /// Oracle: a periodic signal has λ₁ = 0; the estimator reports no exponential growth and
+    /// an estimate within `sine_lambda_bound()` of 0.
     #[test]
     fn sine_has_zero_exponent() {
         let x = sine(10_000, 100.7);
@@ -749,7 +759,7 @@ mod tests {
                 "sine {:?}: λ = {:?}/time over {:?}, warnings {:?}",
                 est.method, est.lambda_per_time, est.fit_range, est.warnings
             );
-            assert!(est.lambda_per_time.unwrap().abs() < SINE_LAMBDA_TOLERANCE);
+            assert!(est.lambda_per_time.unwrap().abs() < sine_lambda_bound());
             assert!(est
                 .warnings
                 .iter()

@@ -375,11 +375,14 @@ mod tests {
         ));
     }
 
-    /// Relative tolerance on the mean period of a sampled sine: the spectral estimate of a
-    /// sine whose period is not a divisor of the record leaks into neighbouring bins
-    /// (rectangular window), shifting the power-weighted mean frequency by well under 2 %
-    /// for 50 periods; the zero-crossing estimate is exact up to the linear interpolation of
-    /// the crossing times (≪ 1 %).
+    /// Relative tolerance on the mean period of a sampled sine (5000 samples, P = 100.7:
+    /// k₀ = N/P = 49.65 cycles, a fractional bin offset δ = 0.35). Spectral estimate: with a
+    /// rectangular window the power leaks into bin k₀ + j as sin²(πδ)/(π²(j − δ)²); the leaked
+    /// power above and below the line does not balance because the spectrum stops at k = 1 and
+    /// at N/2, and the net shift of the power-weighted mean frequency is at most about
+    /// sin²(πδ)/π² · ln(N/2k₀) ≈ 0.08 · 3.9 ≈ 0.3 bins, 0.6 % of k₀. Zero crossings: exact up to
+    /// the linear interpolation of each crossing time (≪ 1 %). 2 % is three times the larger
+    /// bound.
     const PERIOD_RELATIVE_TOLERANCE: f64 = 0.02;
 
     /// Oracle: a sine of period 100.7 samples has mean period 100.7 by both estimates.
