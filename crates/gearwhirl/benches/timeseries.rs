@@ -8,16 +8,22 @@
 //!   `shared/bench/gp_c/gp.c` (`gp lorenz_x.txt 60000 100 19`), which does the same work
 //!   single-threaded over all pairs; its counts are identical to ours (unit test
 //!   `w7_counts_equal_the_c_program`).
-//! - `w7_rosenstein`: Rosenstein's λ₁ of the same series (m = 5, τ = 10, 600 steps).
+//! - `w7_default_radii_{1,2}_threads`: the same with the default radii of `dimension` (32
+//!   from 0.01 to 1 sd), where 9.3 % of the pairs are within the largest radius.
+//! - `rosenstein_{20k,60k}`: Rosenstein's λ₁ of the first 20 000 and 60 000 values (m = 5,
+//!   τ = 10, 600 steps), and `default_delay_{20k,60k}`: the default delay of a measured
+//!   series (ACF by FFT, AMI evaluated up to the ACF delay): together the work of
+//!   `lyapunov --data` without `--delay`, which must grow like N (log N), not N².
 //!
-//! Run: `cargo bench -p gearwhirl --bench timeseries`.
+//! Run: `cargo bench -p gearwhirl --bench timeseries`. The whole-process W7 command and the
+//! C yardstick, interleaved: `scripts/bench-w7.sh`.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented public function.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearwhirl::analysis::timeseries::{
-    correlation_sum, rosenstein, CorrelationSumConfig, Metric, Radii, RosensteinConfig,
-    TheilerWindow,
+    correlation_sum, default_delay, rosenstein, CorrelationSumConfig, Metric, Radii,
+    RosensteinConfig, SeriesOrigin, TheilerWindow,
 };
 use gearwhirl::reference::Lorenz;
 use gearwhirl::system::DynamicalSystem;
@@ -65,22 +71,37 @@ fn w7(c: &mut Criterion) {
     };
     let mut g = c.benchmark_group("timeseries");
     g.sample_size(10);
-    for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        g.bench_function(format!("w7_correlation_sum_{threads}_threads"), |b| {
-            b.iter(|| pool.install(|| black_box(correlation_sum(&x, &cfg).unwrap().counts[31])))
-        });
+    for (name, radii) in [
+        ("w7_correlation_sum", cfg.radii.clone()),
+        ("w7_default_radii", Radii::default()),
+    ] {
+        let cfg = CorrelationSumConfig {
+            radii,
+            ..cfg.clone()
+        };
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            g.bench_function(format!("{name}_{threads}_threads"), |b| {
+                b.iter(|| pool.install(|| black_box(correlation_sum(&x, &cfg).unwrap().counts[31])))
+            });
+        }
     }
     let ros = RosensteinConfig {
         sample_interval: 0.01,
         ..RosensteinConfig::new(5, 10, 600)
     };
-    g.bench_function("w7_rosenstein", |b| {
-        b.iter(|| black_box(rosenstein(&x, &ros).unwrap().lambda_per_time))
-    });
+    for n in [20_000, 60_000] {
+        let x = &x[..n];
+        g.bench_function(format!("rosenstein_{}k", n / 1000), |b| {
+            b.iter(|| black_box(rosenstein(x, &ros).unwrap().lambda_per_time))
+        });
+        g.bench_function(format!("default_delay_{}k", n / 1000), |b| {
+            b.iter(|| black_box(default_delay(x, SeriesOrigin::Measured).unwrap().delay))
+        });
+    }
     g.finish();
 }
 
