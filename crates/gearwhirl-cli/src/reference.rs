@@ -6,8 +6,9 @@
 //! `::run`); this module reads the arguments, writes the files and prints the summaries.
 
 use crate::output::OutDir;
-use crate::series::NamedSeries;
+use crate::series::Signal;
 use crate::{Failure, StudyArgs};
+use gearwhirl::analysis::timeseries::defaults::SeriesOrigin;
 use gearwhirl::config::FigureFormat;
 use gearwhirl::reference::preset::{is_reference_preset, preset_of_toml, Clock, PresetKind};
 use gearwhirl::reference::run::{ReferenceLyapunov, ReferenceTrajectory, SectionKind};
@@ -382,7 +383,7 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
         clock_json(&study.clock)
     );
     let r = study.simulate(&all, true)?;
-    let section_ok = r.section.as_ref().map_or(true, |s| s.status.is_ok());
+    let section_ok = r.section.as_ref().is_none_or(|s| s.status.is_ok());
     let ok = r.status.is_ok() && section_ok;
     let mut summary = json!({
         "preset": study.preset,
@@ -537,7 +538,7 @@ pub fn lyapunov(args: &StudyArgs, spectrum: bool) -> Result<ExitCode, Failure> {
 /// The series `dimension` and `embed` analyse: the state `analysis.signal` (or `--column`,
 /// a state name, which overrides it) of the recorded trajectory, every `output.series_every`
 /// steps after the transient.
-pub fn series(args: &StudyArgs, column: Option<&str>) -> Result<Vec<NamedSeries>, Failure> {
+pub fn series(args: &StudyArgs, column: Option<&str>) -> Result<Vec<Signal>, Failure> {
     let study = load(args)?;
     let index = match column {
         Some(name) => study
@@ -563,12 +564,14 @@ pub fn series(args: &StudyArgs, column: Option<&str>) -> Result<Vec<NamedSeries>
     if !r.status.is_ok() {
         return Err(Failure::Compute(format!("simulation {}", r.status)));
     }
-    Ok(vec![(
-        study.state_names[index].to_string(),
-        r.column(0),
-        r.sample_interval,
-        study.time_unit().to_string(),
-    )])
+    // A reference system's series has no revolution: the data-driven rules apply.
+    Ok(vec![Signal {
+        name: study.state_names[index].to_string(),
+        values: r.column(0),
+        sample_interval: r.sample_interval,
+        unit: study.time_unit().to_string(),
+        origin: SeriesOrigin::Measured,
+    }])
 }
 
 /// `gearwhirl keys [--preset NAME]`: a reference preset's keys, or the rotor keys.

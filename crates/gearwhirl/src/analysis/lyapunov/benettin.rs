@@ -177,12 +177,12 @@ impl Accumulator {
         self.block_sum += l;
         self.measured += 1;
         let m = self.measured;
-        if m % self.block_intervals == 0 {
+        if m.is_multiple_of(self.block_intervals) {
             self.block_means
                 .push(self.block_sum / (self.block_intervals as f64 * self.interval_time));
             self.block_sum = 0.0;
         }
-        if m % self.record_every == 0 || m == self.requested {
+        if m.is_multiple_of(self.record_every) || m == self.requested {
             let time = m as f64 * self.interval_time;
             self.convergence.push((time, self.sum_log / time));
         }
@@ -222,7 +222,7 @@ impl Accumulator {
         match rule {
             Some(es)
                 if self.measured >= es.min_intervals
-                    && self.measured % self.block_intervals == 0 =>
+                    && self.measured.is_multiple_of(self.block_intervals) =>
             {
                 let se = self.standard_error();
                 se.is_finite() && self.estimate().abs() >= es.significance * se

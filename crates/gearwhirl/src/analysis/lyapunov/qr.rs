@@ -235,7 +235,7 @@ impl<const K: usize> Accumulator<K> {
                 self.product[i] = 1.0;
             }
         }
-        if m % self.record_every == 0 || m == self.measured {
+        if m.is_multiple_of(self.record_every) || m == self.measured {
             self.record(m);
         }
     }

@@ -131,51 +131,113 @@ pub fn average_mutual_information(
     max_lag: usize,
     bins: HistogramBins,
 ) -> Result<MutualInformation, TimeSeriesError> {
-    validate_series(series)?;
-    let n = series.len();
-    if max_lag + 1 >= n {
-        return Err(TimeSeriesError::invalid(
-            "max_lag",
-            max_lag,
-            "at most the series length minus 2",
-        ));
+    let mut h = AmiHistogram::new(series, max_lag, bins)?;
+    let ami: Vec<f64> = (0..=max_lag).map(|k| h.at_lag(k)).collect();
+    let first_minimum = (1..max_lag).find(|&k| ami[k] < ami[k - 1] && ami[k] <= ami[k + 1]);
+    Ok(MutualInformation {
+        ami,
+        bins: h.bins,
+        first_minimum,
+    })
+}
+
+/// The first local minimum of the average mutual information within `max_lag` (the
+/// [`MutualInformation::first_minimum`] of [`average_mutual_information`], the same
+/// values), evaluating lag after lag and stopping at the minimum: `O(N·(k* + 2))` for a
+/// minimum at `k*` instead of `O(N·max_lag)`.
+///
+/// Errors: as [`average_mutual_information`].
+pub fn first_minimum_of_mutual_information(
+    series: &[f64],
+    max_lag: usize,
+    bins: HistogramBins,
+) -> Result<Option<usize>, TimeSeriesError> {
+    let mut h = AmiHistogram::new(series, max_lag, bins)?;
+    if max_lag < 2 {
+        return Ok(None);
     }
-    let b = match bins {
-        HistogramBins::Sturges => (n as f64).log2().ceil() as usize + 1,
-        HistogramBins::Count(b) => b,
-    };
-    if b < 2 {
-        return Err(TimeSeriesError::invalid("bins", b, ">= 2"));
+    let (mut before, mut here) = (h.at_lag(0), h.at_lag(1));
+    for k in 1..max_lag {
+        let next = h.at_lag(k + 1);
+        if here < before && here <= next {
+            return Ok(Some(k));
+        }
+        (before, here) = (here, next);
     }
-    let (lo, hi) = series
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), &v| {
-            (a.min(v), z.max(v))
-        });
-    // Linear binning: bin j has its centre at lo + (j + ½)·width.
-    let scale = b as f64 / (hi - lo);
-    let share: Vec<(usize, f64)> = series
-        .iter()
-        .map(|&v| {
-            let x = (v - lo) * scale - 0.5;
-            if x <= 0.0 {
-                (0, 1.0)
-            } else if x >= (b - 1) as f64 {
-                (b - 2, 0.0)
-            } else {
-                let j = (x.floor() as usize).min(b - 2);
-                (j, 1.0 - (x - j as f64))
-            }
+    Ok(None)
+}
+
+/// The linear-binning joint histogram of the module documentation, reused lag after lag
+/// (no allocation per lag).
+struct AmiHistogram<'a> {
+    /// `share[t] = (j, w)`: weight w in bin j and 1 − w in bin j + 1.
+    share: Vec<(usize, f64)>,
+    series: &'a [f64],
+    bins: usize,
+    joint: Vec<f64>,
+    row: Vec<f64>,
+    col: Vec<f64>,
+}
+
+impl<'a> AmiHistogram<'a> {
+    fn new(
+        series: &'a [f64],
+        max_lag: usize,
+        bins: HistogramBins,
+    ) -> Result<Self, TimeSeriesError> {
+        validate_series(series)?;
+        let n = series.len();
+        if max_lag + 1 >= n {
+            return Err(TimeSeriesError::invalid(
+                "max_lag",
+                max_lag,
+                "at most the series length minus 2",
+            ));
+        }
+        let b = match bins {
+            HistogramBins::Sturges => (n as f64).log2().ceil() as usize + 1,
+            HistogramBins::Count(b) => b,
+        };
+        if b < 2 {
+            return Err(TimeSeriesError::invalid("bins", b, ">= 2"));
+        }
+        let (lo, hi) = series
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), &v| {
+                (a.min(v), z.max(v))
+            });
+        // Linear binning: bin j has its centre at lo + (j + ½)·width.
+        let scale = b as f64 / (hi - lo);
+        let share: Vec<(usize, f64)> = series
+            .iter()
+            .map(|&v| {
+                let x = (v - lo) * scale - 0.5;
+                if x <= 0.0 {
+                    (0, 1.0)
+                } else if x >= (b - 1) as f64 {
+                    (b - 2, 0.0)
+                } else {
+                    let j = (x.floor() as usize).min(b - 2);
+                    (j, 1.0 - (x - j as f64))
+                }
+            })
+            .collect();
+        Ok(AmiHistogram {
+            share,
+            series,
+            bins: b,
+            joint: vec![0.0; b * b],
+            row: vec![0.0; b],
+            col: vec![0.0; b],
         })
-        .collect();
-    // share[t] = (j, w): weight w in bin j and 1 − w in bin j + 1.
-    let mut joint = vec![0.0f64; b * b];
-    let mut row = vec![0.0f64; b];
-    let mut col = vec![0.0f64; b];
-    let mut ami = Vec::with_capacity(max_lag + 1);
-    for k in 0..=max_lag {
+    }
+
+    /// `I(k)` in nats.
+    fn at_lag(&mut self, k: usize) -> f64 {
+        let (b, share) = (self.bins, &self.share);
+        let joint = &mut self.joint;
         joint.fill(0.0);
-        let m = n - k;
+        let m = self.series.len() - k;
         for t in 0..m {
             let (p, wp) = share[t];
             let (q, wq) = share[t + k];
@@ -186,6 +248,7 @@ pub fn average_mutual_information(
             joint[r0 + b] += vp * wq;
             joint[r0 + b + 1] += vp * vq;
         }
+        let (row, col) = (&mut self.row, &mut self.col);
         row.fill(0.0);
         col.fill(0.0);
         for p in 0..b {
@@ -204,14 +267,8 @@ pub fn average_mutual_information(
                 }
             }
         }
-        ami.push(i.max(0.0));
+        i.max(0.0)
     }
-    let first_minimum = (1..max_lag).find(|&k| ami[k] < ami[k - 1] && ami[k] <= ami[k + 1]);
-    Ok(MutualInformation {
-        ami,
-        bins: b,
-        first_minimum,
-    })
 }
 
 #[cfg(test)]
@@ -264,11 +321,14 @@ mod tests {
         }
     }
 
-    /// Tolerance on the AMI minimum of a sine, in samples: by symmetry the exact AMI of a
-    /// sine is symmetric about P/4 (I(P/2 − k) = I(k)), so its minimum is at P/4 = 25.2;
-    /// the histogram estimate is flat near the minimum (its values at 23–27 differ by
-    /// < 0.005 nats), which can move the discrete minimum by a sample or two.
-    const AMI_MINIMUM_TOLERANCE_SAMPLES: f64 = 2.0;
+    /// Tolerance on the AMI minimum of a sine, in samples: the pairs (sin θ, sin(θ + ωk)) at
+    /// lag P/2 − k are those at lag k with the first coordinate reflected, u → −u, and the
+    /// linear-binning histogram over the (symmetric) range of a sine is invariant under that
+    /// reflection, so the estimated AMI is symmetric about P/4 = 25.18 and its minimum over the
+    /// integers is at one of the two lags bracketing P/4 (25 or 26): within one sample. (The
+    /// sampled range is symmetric only to O((2π/P)²) ≈ 0.4 %, too little to move a minimum by
+    /// a lag.)
+    const AMI_MINIMUM_TOLERANCE_SAMPLES: f64 = 1.0;
 
     /// Oracle: the AMI of a sine has its first minimum at a quarter period (see the
     /// tolerance).
@@ -303,14 +363,11 @@ mod tests {
             .all(|&v| (0.0..NOISE_AMI_BOUND).contains(&v)));
     }
 
-    /// Accepted first AMI minimum of Lorenz x at dt = 0.01: 19 ± 5 samples, a band around
-    /// the yardstick's delay (a consistency check, so it is wide).
-    const LORENZ_AMI_RANGE: std::ops::RangeInclusive<usize> = 14..=24;
-
-    /// Oracle (consistency, not a published value): the first AMI minimum of the Lorenz x
-    /// series at dt = 0.01 lies near the delay of the W7 yardstick (19 samples) and far
-    /// before the ACF's first zero (≈ 318 samples: the slow switching between the lobes
-    /// keeps x correlated).
+    /// Oracle (the property the default-delay rule relies on, `defaults.rs`): for the Lorenz
+    /// x series at dt = 0.01 the autocorrelation stays high across the slow switching between
+    /// the lobes, so its first zero comes many correlation times late (≈ 318 samples on
+    /// 20 000 samples), and the first AMI minimum precedes even its first 1/e crossing: the
+    /// "smaller of the two" rule picks the AMI here. Exact comparisons of integers.
     #[test]
     fn ami_of_lorenz() {
         let x = lorenz_x(20_000);
@@ -321,7 +378,35 @@ mod tests {
             mi.first_minimum, acf.first_one_over_e, acf.first_zero
         );
         let k = mi.first_minimum.unwrap();
-        assert!(LORENZ_AMI_RANGE.contains(&k), "{k}");
+        let e = acf.first_one_over_e.unwrap();
+        assert!(
+            k < e && e < acf.first_zero.unwrap(),
+            "{k}, {e}, {:?}",
+            acf.first_zero
+        );
+    }
+
+    /// Oracle: the full curve of `average_mutual_information` (exact equality: the same
+    /// histogram code evaluates each lag), for a flow, a map, a sine and a series without a
+    /// minimum within the lags searched (a monotone ramp: None from both).
+    #[test]
+    fn early_stopping_minimum_equals_the_full_curve() {
+        let ramp: Vec<f64> = (0..500).map(|i| (i as f64).sqrt()).collect();
+        for (x, max_lag) in [
+            (lorenz_x(6000), 300),
+            (super::super::testdata::henon_x(3000), 40),
+            (sine(3000, PERIOD), 60),
+            (ramp, 30),
+        ] {
+            let full = average_mutual_information(&x, max_lag, HistogramBins::Sturges).unwrap();
+            let early =
+                first_minimum_of_mutual_information(&x, max_lag, HistogramBins::Sturges).unwrap();
+            assert_eq!(early, full.first_minimum);
+        }
+        assert!(matches!(
+            first_minimum_of_mutual_information(&sine(100, 10.0), 99, HistogramBins::Sturges),
+            Err(TimeSeriesError::InvalidParameter { .. })
+        ));
     }
 
     /// Oracle: the error rules of the module documentation.

@@ -9,7 +9,8 @@
 //! | question | functions | file |
 //! |---|---|---|
 //! | which delay τ? | [`delay_from_autocorrelation`], [`average_mutual_information`] | `delay.rs` |
-//! | which embedding dimension m? | [`false_nearest_neighbours`], [`cao_embedding`], [`smith_criterion`] | `embedding.rs` |
+//! | default delay and Theiler window (measured series or model signal) | [`default_delay`], [`default_theiler`] | `defaults.rs` |
+//! | which embedding dimension m? | [`false_nearest_neighbours`], [`cao_embedding`], [`smith_criterion`], [`smith_criterion_for_embedding`] | `embedding.rs` |
 //! | correlation sum C(r) | [`correlation_sum`] | `correlation.rs` |
 //! | correlation dimension D₂ | [`correlation_dimension`], [`correlation_dimension_scan`] | `dimension.rs` |
 //! | largest Lyapunov exponent λ₁ | [`rosenstein`], [`kantz`] | `lyapunov_data.rs` |
@@ -29,6 +30,7 @@
 //! function panics on bad input or returns a NaN.
 
 pub mod correlation;
+pub mod defaults;
 pub mod delay;
 pub mod dimension;
 mod divergence_fit;
@@ -43,17 +45,21 @@ pub(crate) mod testdata;
 pub use correlation::{
     correlation_sum, log_spaced_radii, CorrelationSum, CorrelationSumConfig, Radii,
 };
+pub use defaults::{
+    default_delay, default_theiler, DelayChoice, DelayRule, SeriesOrigin, TheilerChoice,
+    TheilerRule,
+};
 pub use delay::{
-    autocorrelation, average_mutual_information, delay_from_autocorrelation, AutocorrelationDelay,
-    HistogramBins, MutualInformation,
+    autocorrelation, average_mutual_information, delay_from_autocorrelation,
+    first_minimum_of_mutual_information, AutocorrelationDelay, HistogramBins, MutualInformation,
 };
 pub use dimension::{
     correlation_dimension, correlation_dimension_scan, fit_correlation_dimension,
     CorrelationDimension, DimensionScan, DimensionWarning, ScalingRegionConfig,
 };
 pub use embedding::{
-    cao_embedding, false_nearest_neighbours, smith_criterion, CaoConfig, CaoEmbedding,
-    EmbeddingWarning, FalseNearestNeighbours, FnnConfig, SmithCriterion,
+    cao_embedding, false_nearest_neighbours, smith_criterion, smith_criterion_for_embedding,
+    CaoConfig, CaoEmbedding, EmbeddingWarning, FalseNearestNeighbours, FnnConfig, SmithCriterion,
 };
 pub use lyapunov_data::{
     kantz, rosenstein, DivergenceFit, KantzConfig, KantzRadius, LyapunovFromData, LyapunovMethod,
@@ -369,11 +375,14 @@ mod tests {
         ));
     }
 
-    /// Relative tolerance on the mean period of a sampled sine: the spectral estimate of a
-    /// sine whose period is not a divisor of the record leaks into neighbouring bins
-    /// (rectangular window), shifting the power-weighted mean frequency by well under 2 %
-    /// for 50 periods; the zero-crossing estimate is exact up to the linear interpolation of
-    /// the crossing times (≪ 1 %).
+    /// Relative tolerance on the mean period of a sampled sine (5000 samples, P = 100.7:
+    /// k₀ = N/P = 49.65 cycles, a fractional bin offset δ = 0.35). Spectral estimate: with a
+    /// rectangular window the power leaks into bin k₀ + j as sin²(πδ)/(π²(j − δ)²); the leaked
+    /// power above and below the line does not balance because the spectrum stops at k = 1 and
+    /// at N/2, and the net shift of the power-weighted mean frequency is at most about
+    /// sin²(πδ)/π² · ln(N/2k₀) ≈ 0.08 · 3.9 ≈ 0.3 bins, 0.6 % of k₀. Zero crossings: exact up to
+    /// the linear interpolation of each crossing time (≪ 1 %). 2 % is three times the larger
+    /// bound.
     const PERIOD_RELATIVE_TOLERANCE: f64 = 0.02;
 
     /// Oracle: a sine of period 100.7 samples has mean period 100.7 by both estimates.
