@@ -140,9 +140,9 @@ fn default_out(args: &StudyArgs, stem: &str) -> PathBuf {
 macro_rules! with_model {
     ($study:expr, $f:ident ( $($arg:expr),* )) => {
         if $study.is_extended() {
-            $f::<WaterGearRotorExtended, EXTENDED_STATES>($($arg),*)
+            $f::<WaterGearRotorExtended, EXTENDED_STATES, { 2 * EXTENDED_STATES }>($($arg),*)
         } else {
-            $f::<WaterGearRotor, { gearwhirl::model::water_gear_rotor::STATES }>($($arg),*)
+            $f::<WaterGearRotor, { gearwhirl::model::water_gear_rotor::STATES }, { 2 * gearwhirl::model::water_gear_rotor::STATES }>($($arg),*)
         }
     };
 }
@@ -160,7 +160,9 @@ fn warn_if_not_stroboscopic<M: RotorModel<N>, const N: usize>(model: &M) {
 }
 
 /// Indices of named states in a model's state vector (names were validated with the study).
-pub(crate) fn indices<M: RotorModel<N>, const N: usize>(names: &[String]) -> Vec<usize> {
+pub(crate) fn indices<M: RotorModel<N>, const N: usize, const N2: usize>(
+    names: &[String],
+) -> Vec<usize> {
     names
         .iter()
         .filter_map(|n| M::state_names().iter().position(|s| s == n))
@@ -176,7 +178,7 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
     with_model!(study, simulate_with(args, &study, &text))
 }
 
-fn simulate_with<M: RotorModel<N>, const N: usize>(
+fn simulate_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     args: &StudyArgs,
     study: &Study,
     text: &str,
@@ -200,8 +202,8 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
     if let Some(dir) = &args.out {
         if r.report.status.is_ok() {
             let mut out = OutDir::create(dir)?;
-            let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
-            write_simulation::<M, N>(&mut out, "simulate", study, &r, &signals)?;
+            let signals = indices::<M, N, N2>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+            write_simulation::<M, N, N2>(&mut out, "simulate", study, &r, &signals)?;
             summary["files"] = json!(out.files.clone());
             out.manifest(
                 "simulate",
@@ -231,7 +233,7 @@ fn simulate_with<M: RotorModel<N>, const N: usize>(
 }
 
 /// Writes a simulation's section, series, spectra and figures.
-pub(crate) fn write_simulation<M: RotorModel<N>, const N: usize>(
+pub(crate) fn write_simulation<M: RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut OutDir,
     stem: &str,
     study: &Study,
@@ -304,7 +306,7 @@ fn continuation_of(c: ContinuationArg) -> Continuation {
 }
 
 /// Runs a sweep of `param` with the study as base, with progress and optional resume.
-fn sweep<M: RotorModel<N>, const N: usize>(
+fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
     study: &Study,
     param: &SweepParameter,
     values: &[f64],
@@ -321,7 +323,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study.at(param, v).map_err(|e| e.to_string())?;
-        model_and_start::<M, N>(&s)
+        model_and_start::<M, N, N2>(&s)
     };
     let opts = SweepOptions {
         continuation,
@@ -337,7 +339,7 @@ fn sweep<M: RotorModel<N>, const N: usize>(
         )),
         mle: mle.then(|| mle_settings(study)),
     };
-    let d = run_sweep(&param.short(), values, build, &study.response, &opts);
+    let d = run_sweep::<_, _, N, N2>(&param.short(), values, build, &study.response, &opts);
     bar.finish_and_clear();
     d
 }
@@ -401,7 +403,7 @@ fn check_grid(
 /// A two-parameter map: every cell is a fresh-start point of a sweep over the cell index
 /// (parallel, resumable, identical bit for bit on any thread count), classified by its section
 /// and exponent.
-fn map_grid<M: RotorModel<N>, const N: usize>(
+fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut OutDir,
     name: &str,
     study: &Study,
@@ -416,7 +418,7 @@ fn map_grid<M: RotorModel<N>, const N: usize>(
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study_at_cell(study, x, y, v as usize)?;
-        model_and_start::<M, N>(&s)
+        model_and_start::<M, N, N2>(&s)
     };
     let opts = SweepOptions {
         continuation: Continuation::None,
@@ -430,7 +432,7 @@ fn map_grid<M: RotorModel<N>, const N: usize>(
         )),
         mle: mle.then(|| mle_settings(study)),
     };
-    let d = run_sweep("cell", &index, build, &study.response, &opts);
+    let d = run_sweep::<_, _, N, N2>("cell", &index, build, &study.response, &opts);
     bar.finish_and_clear();
     let mut rows = Vec::with_capacity(cells);
     let mut lines = vec![format!(
@@ -511,7 +513,9 @@ pub fn map(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
 }
 
 /// The model of a (validated) study and its initial state, as a sweep's `build` wants them.
-fn model_and_start<M: RotorModel<N>, const N: usize>(s: &Study) -> Result<(M, [f64; N]), String> {
+fn model_and_start<M: RotorModel<N>, const N: usize, const N2: usize>(
+    s: &Study,
+) -> Result<(M, [f64; N]), String> {
     let m: M = s.build().map_err(|e| e.to_string())?;
     let x0 = s.initial_state_of(&m).map_err(|e| e.to_string())?;
     Ok((m, x0))
@@ -556,7 +560,7 @@ fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value 
 }
 
 /// Writes a bifurcation diagram's data and figures; returns its JSON summary.
-fn write_bifurcation<M: RotorModel<N>, const N: usize>(
+fn write_bifurcation<M: RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut OutDir,
     name: &str,
     param: &SweepParameter,
@@ -666,7 +670,7 @@ pub fn bifurcation(
     )
 }
 
-fn bifurcation_with<M: RotorModel<N>, const N: usize>(
+fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     args: &StudyArgs,
     study: &Study,
     text: &str,
@@ -689,9 +693,9 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize>(
         values[values.len() - 1]
     );
     warn_if_not_stroboscopic(&study.build::<M, N>()?);
-    let d = sweep::<M, N>(study, param, values, continuation, Some(&store), mle);
-    let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
-    let summary = write_bifurcation::<M, N>(&mut out, &name, param, &d, &signals, study)?;
+    let d = sweep::<M, N, N2>(study, param, values, continuation, Some(&store), mle);
+    let signals = indices::<M, N, N2>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+    let summary = write_bifurcation::<M, N, N2>(&mut out, &name, param, &d, &signals, study)?;
     out.manifest(
         "bifurcation",
         text,
@@ -750,7 +754,7 @@ pub fn run(args: &StudyArgs, resume: bool) -> Result<ExitCode, Failure> {
     with_model!(study, run_with(args, &study, &text, resume, false))
 }
 
-fn run_with<M: RotorModel<N>, const N: usize>(
+fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     args: &StudyArgs,
     study: &Study,
     text: &str,
@@ -776,7 +780,9 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                     y.1.len()
                 );
                 let store = store_for(&dir, name, resume)?;
-                results.push(map_grid::<M, N>(&mut out, name, study, x, y, *mle, &store)?);
+                results.push(map_grid::<M, N, N2>(
+                    &mut out, name, study, x, y, *mle, &store,
+                )?);
             }
             Analysis::Bifurcation {
                 name,
@@ -788,9 +794,9 @@ fn run_with<M: RotorModel<N>, const N: usize>(
             } => {
                 eprintln!("{name}: {} over {} values", param.label(), values.len());
                 let store = store_for(&dir, name, resume)?;
-                let d = sweep::<M, N>(study, param, values, *continuation, Some(&store), *mle);
-                let signals = indices::<M, N>(signals);
-                results.push(write_bifurcation::<M, N>(
+                let d = sweep::<M, N, N2>(study, param, values, *continuation, Some(&store), *mle);
+                let signals = indices::<M, N, N2>(signals);
+                results.push(write_bifurcation::<M, N, N2>(
                     &mut out, name, param, &d, &signals, study,
                 )?);
             }
@@ -801,7 +807,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                 revolutions_shown,
             } => {
                 eprintln!("{name}: orbits at {} = {values:?}", param.short());
-                results.push(orbits::<M, N>(
+                results.push(orbits::<M, N, N2>(
                     &mut out,
                     name,
                     study,
@@ -823,7 +829,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                     "{name}: DOPRI5 section {signal} = {value} ({direction:?}) at s = {}",
                     study.speed_ratio
                 );
-                results.push(section::<M, N>(
+                results.push(section::<M, N, N2>(
                     &mut out,
                     name,
                     study,
@@ -842,7 +848,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
             } => match at {
                 None => {
                     eprintln!("{name}: chaos diagnostics at s = {}", study.speed_ratio);
-                    results.push(crate::series::diagnostics::<M, N>(
+                    results.push(crate::series::diagnostics::<M, N, N2>(
                         &mut out, name, study, signals, *embedding, *delay,
                     )?);
                 }
@@ -851,7 +857,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                         let s = study.at(param, *v)?;
                         let stem = format!("{name}-{}{v}", param.short());
                         eprintln!("{stem}: chaos diagnostics at {} = {v}", param.short());
-                        let mut r = crate::series::diagnostics::<M, N>(
+                        let mut r = crate::series::diagnostics::<M, N, N2>(
                             &mut out, &stem, &s, signals, *embedding, *delay,
                         )?;
                         r["parameter"] = json!(param.short());
@@ -868,7 +874,13 @@ fn run_with<M: RotorModel<N>, const N: usize>(
                 let r = run_response(&model, study.initial_state_of(&model)?, &settings);
                 let mut summary = response_summary(&model, &r, study.tolerance);
                 if r.report.status.is_ok() {
-                    write_simulation::<M, N>(&mut out, name, study, &r, &indices::<M, N>(signals))?;
+                    write_simulation::<M, N, N2>(
+                        &mut out,
+                        name,
+                        study,
+                        &r,
+                        &indices::<M, N, N2>(signals),
+                    )?;
                 }
                 summary["kind"] = json!("simulate");
                 summary["name"] = json!(name);
@@ -890,7 +902,7 @@ fn run_with<M: RotorModel<N>, const N: usize>(
 }
 
 /// A hyperplane Poincaré section by DOPRI5 at the study's operating point.
-fn section<M: RotorModel<N>, const N: usize>(
+fn section<M: RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut OutDir,
     name: &str,
     study: &Study,
@@ -902,7 +914,7 @@ fn section<M: RotorModel<N>, const N: usize>(
     use gearwhirl::analysis::section::hyperplane_section;
     let model: M = study.build()?;
     let x0 = study.initial_state_of(&model)?;
-    let idx = indices::<M, N>(&[signal.to_string()])[0];
+    let idx = indices::<M, N, N2>(&[signal.to_string()])[0];
     let tau = std::f64::consts::TAU;
     let st = &study.response;
     let r = hyperplane_section(
@@ -941,7 +953,7 @@ fn section<M: RotorModel<N>, const N: usize>(
         let csv = format!("{name}.csv");
         out.csv_flat(&csv, &header, &flat)?;
         summary["file"] = json!(csv);
-        let pair = indices::<M, N>(&plot[..]);
+        let pair = indices::<M, N, N2>(&plot[..]);
         let pts: Vec<(f64, f64)> = r
             .points
             .iter()
@@ -967,7 +979,7 @@ fn section<M: RotorModel<N>, const N: usize>(
 }
 
 /// Orbit/Poincaré panels at a list of values (run in parallel, collected in order).
-fn orbits<M: RotorModel<N>, const N: usize>(
+fn orbits<M: RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut OutDir,
     name: &str,
     study: &Study,
@@ -999,8 +1011,8 @@ fn orbits<M: RotorModel<N>, const N: usize>(
         summaries.push(summary);
         if r.report.status.is_ok() {
             let stem = format!("{name}-{v}");
-            let signals = indices::<M, N>(&["x_b".into(), "x_g".into(), "x_r".into()]);
-            write_simulation::<M, N>(out, &stem, &s, &r, &signals)?;
+            let signals = indices::<M, N, N2>(&["x_b".into(), "x_g".into(), "x_r".into()]);
+            write_simulation::<M, N, N2>(out, &stem, &s, &r, &signals)?;
         }
         cases.push((*v, r));
     }
@@ -1165,7 +1177,7 @@ pub(crate) fn simulated_signals(study: &Study, names: &[&str]) -> Result<Vec<Sig
     with_model!(study, simulated_signals_with(study, names))
 }
 
-fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
+fn simulated_signals_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     study: &Study,
     names: &[&str],
 ) -> Result<Vec<Signal>, Failure> {
@@ -1187,7 +1199,7 @@ fn simulated_signals_with<M: RotorModel<N>, const N: usize>(
         series.every,
     );
     let owned: Vec<String> = names.iter().map(|s| s.to_string()).collect();
-    Ok(indices::<M, N>(&owned)
+    Ok(indices::<M, N, N2>(&owned)
         .into_iter()
         .zip(names)
         .map(|(i, n)| Signal {

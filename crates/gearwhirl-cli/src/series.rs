@@ -430,7 +430,7 @@ pub fn lyapunov_data(
 /// and Benettin's exponent of the model; data, figures and a JSON summary. The signals are
 /// model signals: the default delay is the autocorrelation delay and the Theiler window one
 /// revolution.
-pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize>(
+pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize, const N2: usize>(
     out: &mut crate::output::OutDir,
     name: &str,
     study: &gearwhirl::config::Study,
@@ -451,8 +451,8 @@ pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize>(
             r.report.status
         )));
     }
-    let idx = indices::<M, N>(signals);
-    write_simulation::<M, N>(out, name, study, &r, &idx)?;
+    let idx = indices::<M, N, N2>(signals);
+    write_simulation::<M, N, N2>(out, name, study, &r, &idx)?;
     let series = r.series.as_ref().expect("recorded");
     let dt = settings.step() * series.every as f64;
     let origin = SeriesOrigin::model(settings.steps_per_revolution, series.every);
@@ -461,9 +461,10 @@ pub fn diagnostics<M: gearwhirl::model::RotorModel<N>, const N: usize>(
         mode: settings.mode,
     };
     let bs = mle_settings(study);
-    let system = model
-        .largest_lyapunov(r.report.t, r.report.x, &cfg, &bs)
-        .map_err(|e| Failure::Compute(format!("{name}: Lyapunov exponent: {e}")))?;
+    let system = gearwhirl::analysis::lyapunov::benettin_flow::<M, N, N2>(
+        &model, r.report.t, r.report.x, &cfg, &bs,
+    )
+    .map_err(|e| Failure::Compute(format!("{name}: Lyapunov exponent: {e}")))?;
     let mut per_signal = Vec::new();
     let mut dim_curves = Vec::new();
     let mut div_curves = Vec::new();

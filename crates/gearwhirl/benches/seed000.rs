@@ -85,9 +85,11 @@ fn sweep(c: &mut Criterion) {
                         mle: None,
                     };
                     black_box(
-                        run_sweep("s", &values, build, &settings, &opts)
-                            .points
-                            .len(),
+                        run_sweep::<_, _, STATES, { 2 * STATES }>(
+                            "s", &values, build, &settings, &opts,
+                        )
+                        .points
+                        .len(),
                     )
                 })
             })

@@ -16,4 +16,5 @@ pub mod integrate;
 pub mod io;
 pub mod model;
 pub mod reference;
+pub mod second_order;
 pub mod system;

@@ -48,7 +48,7 @@ fn points(values: &[f64]) -> Vec<SweepPoint> {
         fingerprint: 0,
         mle: Some(base.point_lyapunov),
     };
-    run_sweep("s", values, build, &base.response, &opts).points
+    run_sweep::<_, _, STATES, { 2 * STATES }>("s", values, build, &base.response, &opts).points
 }
 
 fn settings() -> ClassifySettings {

@@ -15,11 +15,12 @@
 //! [`PointStore`] every finished point is saved at once, and a resumed sweep only computes the
 //! missing points.
 
+use super::lyapunov::benettin_flow;
 use super::lyapunov::BenettinSettings;
 use super::response::{run_response, ResponseSettings};
 use crate::integrate::rk4::Rk4Config;
 use crate::integrate::RunStatus;
-use crate::model::RotorModel;
+use crate::system::DynamicalSystem;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -298,7 +299,7 @@ impl BifurcationDiagram {
 
 /// Runs one point: builds the model at `value`, integrates from `start` (or the model's
 /// default initial state).
-fn run_point<S, B, const N: usize>(
+fn run_point<S, B, const N: usize, const N2: usize>(
     build: &B,
     index: usize,
     value: f64,
@@ -310,7 +311,7 @@ fn run_point<S, B, const N: usize>(
     mle: Option<&BenettinSettings>,
 ) -> SweepPoint
 where
-    S: RotorModel<N>,
+    S: DynamicalSystem<N> + Sync,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
     match build(value) {
@@ -349,7 +350,9 @@ where
                         step: settings.step(),
                         mode: settings.mode,
                     };
-                    Some(sys.largest_lyapunov(r.report.t, r.report.x, &cfg, bs))
+                    Some(benettin_flow::<S, N, N2>(
+                        &sys, r.report.t, r.report.x, &cfg, bs,
+                    ))
                 }
                 _ => None,
             };
@@ -413,8 +416,11 @@ pub struct SweepOptions<'a> {
 }
 
 /// Runs a sweep of `parameter` over `values`. `build(value)` returns the model at that value
-/// and its default initial state, or a message for an invalid value.
-pub fn run_sweep<S, B, const N: usize>(
+/// and its default initial state, or a message for an invalid value. `N2` must be `2N`
+/// (checked at compile time): the per-point largest exponent stacks the reference and the
+/// perturbed trajectory ([`benettin_flow`]), and stable Rust cannot write `2N` in a type, so
+/// the caller spells it (`run_sweep::<_, _, 18, 36>`).
+pub fn run_sweep<S, B, const N: usize, const N2: usize>(
     parameter: &str,
     values: &[f64],
     build: B,
@@ -422,10 +428,11 @@ pub fn run_sweep<S, B, const N: usize>(
     opts: &SweepOptions<'_>,
 ) -> BifurcationDiagram
 where
-    S: RotorModel<N>,
+    S: DynamicalSystem<N> + Sync,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
     use rayon::prelude::*;
+    const { assert!(N2 == 2 * N, "run_sweep: N2 must be 2N") };
     let mle = opts.mle.as_ref();
     let tol = opts.reliability_tolerance;
     let fp = opts.fingerprint;
@@ -448,7 +455,7 @@ where
                 return p;
             }
         }
-        finish(run_point(
+        finish(run_point::<S, B, N, N2>(
             &build,
             i,
             values[i],
@@ -478,7 +485,7 @@ where
                     (opts.progress)(&p);
                     p
                 }
-                None => finish(run_point(
+                None => finish(run_point::<S, B, N, N2>(
                     &build, i, values[i], branch, start, settings, tol, fp, mle,
                 )),
             };
@@ -575,7 +582,7 @@ mod tests {
             fingerprint: 1,
             mle: None,
         };
-        run_sweep("s", &values, build, &settings(), &opts)
+        run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &settings(), &opts)
     }
 
     fn same(a: &BifurcationDiagram, b: &BifurcationDiagram) -> bool {
@@ -620,7 +627,7 @@ mod tests {
         // Chaining: re-running forward point 3 from point 2's final state reproduces it.
         let mut x = [0.0; STATES];
         x.copy_from_slice(&fwd[2].final_state);
-        let again = run_point(
+        let again = run_point::<_, _, STATES, { 2 * STATES }>(
             &build,
             3,
             fwd[3].value,
@@ -667,7 +674,8 @@ mod tests {
                 fingerprint: 1,
                 mle: None,
             };
-            let resumed = run_sweep("s", &values, build, &settings(), &opts);
+            let resumed =
+                run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &settings(), &opts);
             assert!(same(&full, &resumed), "{c:?}");
             assert_eq!(
                 counting.saves.load(std::sync::atomic::Ordering::Relaxed),
@@ -719,7 +727,7 @@ mod tests {
             mode: crate::integrate::rk4::Rk4Mode::Plain { probe_interval: 0 },
             ..settings()
         };
-        let a = run_sweep("s", &values, build, &plain, &opts);
+        let a = run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &plain, &opts);
         assert!(a.points[0].max_error_estimate.is_nan());
         let loaded = store
             .load(Branch::Fresh, 0)
@@ -730,14 +738,14 @@ mod tests {
             saves: std::sync::atomic::AtomicUsize::new(0),
         };
         opts.store = Some(&counting);
-        run_sweep("s", &values, build, &plain, &opts);
+        run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &plain, &opts);
         assert_eq!(
             counting.saves.load(std::sync::atomic::Ordering::Relaxed),
             0,
             "same study: reused"
         );
         opts.fingerprint = 8;
-        run_sweep("s", &values, build, &plain, &opts);
+        run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &plain, &opts);
         assert_eq!(
             counting.saves.load(std::sync::atomic::Ordering::Relaxed),
             1,
@@ -759,7 +767,7 @@ mod tests {
             fingerprint: 1,
             mle: None,
         };
-        let d = run_sweep("s", &values, build, &settings(), &opts);
+        let d = run_sweep::<_, _, STATES, { 2 * STATES }>("s", &values, build, &settings(), &opts);
         assert_eq!(d.points[0].status.label, "invalid_input");
         assert!(d.points[0].status.detail.contains("speed_ratio"));
         assert!(d.points[1].status.is_ok());
@@ -793,7 +801,7 @@ mod tests {
             fingerprint: 1,
             mle: Some(bs),
         };
-        let d = run_sweep("s", &[1.0], teeth, &settings(), &opts);
+        let d = run_sweep::<_, _, STATES, { 2 * STATES }>("s", &[1.0], teeth, &settings(), &opts);
         let p = &d.points[0];
         assert_eq!(p.mle_status.as_deref(), Some("ok"));
         assert_eq!(p.mle_revolutions, Some(40));
@@ -806,10 +814,11 @@ mod tests {
             step: settings().step(),
             mode: settings().mode,
         };
-        let at_end = m
-            .largest_lyapunov(r.report.t, r.report.x, &cfg, &bs)
-            .unwrap();
-        let at_zero = m.largest_lyapunov(0.0, r.report.x, &cfg, &bs).unwrap();
+        let benettin = |t0: f64| {
+            benettin_flow::<_, STATES, { 2 * STATES }>(&m, t0, r.report.x, &cfg, &bs).unwrap()
+        };
+        let at_end = benettin(r.report.t);
+        let at_zero = benettin(0.0);
         assert_eq!(p.mle.map(f64::to_bits), Some(at_end.mle.to_bits()));
         assert_ne!(at_zero.mle.to_bits(), at_end.mle.to_bits());
     }
@@ -830,7 +839,7 @@ mod tests {
             fingerprint: 1,
             mle: Some(bs),
         };
-        let d = run_sweep("s", &[1.0], build, &settings(), &opts);
+        let d = run_sweep::<_, _, STATES, { 2 * STATES }>("s", &[1.0], build, &settings(), &opts);
         let p = &d.points[0];
         assert!(p.status.is_ok());
         assert!(!p.section.is_empty());

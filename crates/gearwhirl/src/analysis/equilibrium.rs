@@ -47,33 +47,18 @@ pub struct Equilibrium<const N: usize> {
     pub converged: bool,
 }
 
-/// Solves the linear system `a·x = b` (dense, partial pivoting) in place; `false` if singular.
-fn solve_dense(a: &mut [Vec<f64>], b: &mut [f64]) -> bool {
+/// Solves the linear system `a·x = b` by LU with partial pivoting (nalgebra), writing `x`
+/// into `b`; `false` if `a` is singular.
+fn solve_dense(a: &[Vec<f64>], b: &mut [f64]) -> bool {
     let n = b.len();
-    for k in 0..n {
-        let p = (k..n)
-            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
-            .unwrap_or(k);
-        if a[p][k].abs() < 1e-300 {
-            return false;
+    let lu = nalgebra::DMatrix::from_fn(n, n, |i, j| a[i][j]).lu();
+    match lu.solve(&nalgebra::DVector::from_column_slice(b)) {
+        Some(x) if x.iter().all(|v| v.is_finite()) => {
+            b.copy_from_slice(x.as_slice());
+            true
         }
-        a.swap(k, p);
-        b.swap(k, p);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                for j in k..n {
-                    a[i][j] -= f * a[k][j];
-                }
-                b[i] -= f * b[k];
-            }
-        }
+        _ => false,
     }
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| a[k][j] * b[j]).sum();
-        b[k] = (b[k] - s) / a[k][k];
-    }
-    true
 }
 
 /// Finds a static equilibrium of `sys` with inputs `inputs`, starting from the positions of
@@ -116,12 +101,12 @@ pub fn static_equilibrium<S: DynamicalSystem<N>, const N: usize>(
         let free: Vec<usize> = (0..m)
             .filter(|&k| jac[k].iter().any(|v| *v != 0.0) || (0..m).any(|i| jac[i][k] != 0.0))
             .collect();
-        let mut a: Vec<Vec<f64>> = free
+        let a: Vec<Vec<f64>> = free
             .iter()
             .map(|&i| free.iter().map(|&j| jac[i][j]).collect())
             .collect();
         let mut b: Vec<f64> = free.iter().map(|&i| -r[i]).collect();
-        if !solve_dense(&mut a, &mut b) {
+        if !solve_dense(&a, &mut b) {
             break;
         }
         // Damped update: halve the step until the residual decreases (at most 30 halvings).

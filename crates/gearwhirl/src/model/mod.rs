@@ -10,9 +10,7 @@ pub mod bearing;
 pub mod water_gear_rotor;
 pub mod water_gear_rotor_extended;
 
-use crate::analysis::lyapunov::{benettin_flow, BenettinSettings, LyapunovError, LyapunovEstimate};
 use crate::error::InputError;
-use crate::integrate::rk4::Rk4Config;
 use crate::system::DynamicalSystem;
 use water_gear_rotor::{Groups, Options, Parameters, WaterGearRotor};
 use water_gear_rotor_extended::{ExtendedVariants, WaterGearRotorExtended};
@@ -36,15 +34,6 @@ pub trait RotorModel<const N: usize>: DynamicalSystem<N> + Send + Sync + Sized {
     /// the mesh wound up to carry the preload (q = β + f̂₀/κ_m), outside the backlash dead zone
     /// where the mesh Jacobian vanishes.
     fn equilibrium_guess(&self) -> [f64; N];
-    /// The largest Lyapunov exponent by Benettin's two-trajectory method from `(t0, x0)`
-    /// (the model fixes the stacked dimension 2N that [`benettin_flow`] needs).
-    fn largest_lyapunov(
-        &self,
-        t0: f64,
-        x0: [f64; N],
-        integrator: &Rk4Config,
-        settings: &BenettinSettings,
-    ) -> Result<LyapunovEstimate, LyapunovError>;
 }
 
 /// The static inputs of the seed-000 models.
@@ -77,17 +66,6 @@ impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
     fn max_eccentricity(x: &[f64; water_gear_rotor::STATES]) -> f64 {
         WaterGearRotor::eccentricity_ratio(x)
     }
-    fn largest_lyapunov(
-        &self,
-        t0: f64,
-        x0: [f64; water_gear_rotor::STATES],
-        integrator: &Rk4Config,
-        settings: &BenettinSettings,
-    ) -> Result<LyapunovEstimate, LyapunovError> {
-        benettin_flow::<_, { water_gear_rotor::STATES }, { 2 * water_gear_rotor::STATES }>(
-            self, t0, x0, integrator, settings,
-        )
-    }
     fn equilibrium_guess(&self) -> [f64; water_gear_rotor::STATES] {
         let mut x = WaterGearRotor::default_initial_state(self);
         x[water_gear_rotor::index::Q] = self.frozen_wind_up();
@@ -114,16 +92,6 @@ impl RotorModel<{ water_gear_rotor_extended::EXTENDED_STATES }> for WaterGearRot
     fn max_eccentricity(x: &[f64; water_gear_rotor_extended::EXTENDED_STATES]) -> f64 {
         let (a, b) = WaterGearRotorExtended::eccentricity_ratios(x);
         a.max(b)
-    }
-    fn largest_lyapunov(
-        &self,
-        t0: f64,
-        x0: [f64; water_gear_rotor_extended::EXTENDED_STATES],
-        integrator: &Rk4Config,
-        settings: &BenettinSettings,
-    ) -> Result<LyapunovEstimate, LyapunovError> {
-        const N: usize = water_gear_rotor_extended::EXTENDED_STATES;
-        benettin_flow::<_, N, { 2 * N }>(self, t0, x0, integrator, settings)
     }
     fn equilibrium_guess(&self) -> [f64; water_gear_rotor_extended::EXTENDED_STATES] {
         let mut x = WaterGearRotorExtended::default_initial_state(self);
