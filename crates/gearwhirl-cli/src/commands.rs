@@ -18,16 +18,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// The six signals of the `poincare` JSON object.
-const POINCARE_SIGNALS: [(&str, usize); 6] = [
-    ("x_b", 0),
-    ("y_b", 1),
-    ("x_g", 6),
-    ("y_g", 7),
-    ("x_r", 4),
-    ("y_r", 5),
-];
-
 /// Loads the study from a file or a preset and applies `--set`s.
 pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     let mut sets = Vec::new();
@@ -76,9 +66,10 @@ pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
     Ok((study, text))
 }
 
-fn poincare_json(section: &[Vec<f64>]) -> Value {
+/// The `poincare` JSON object: the family's section signals ([`ModelFamily::section_signals`]).
+fn poincare_json(signals: &[(&str, usize)], section: &[Vec<f64>]) -> Value {
     let mut m = serde_json::Map::new();
-    for (name, i) in POINCARE_SIGNALS {
+    for &(name, i) in signals {
         m.insert(
             name.into(),
             json!(section.iter().map(|r| r[i]).collect::<Vec<f64>>()),
@@ -110,7 +101,7 @@ fn response_summary<M: RotorModel<N>, const N: usize>(
         "model_states": N,
         "stroboscopic": model.input_period().is_some(),
         "poincare_unit": "radial clearance C",
-        "poincare": poincare_json(&section),
+        "poincare": poincare_json(M::section_signals(), &section),
         "revolutions": r.report.t / std::f64::consts::TAU,
         "max_error_estimate": r.report.max_error_estimate,
         "max_substeps": r.report.max_substeps,
@@ -290,6 +281,7 @@ pub(crate) fn write_simulation<M: RotorModel<N>, const N: usize, const N2: usize
             spectrum_signals,
             names,
             &spectra,
+            M::bodies(),
         )?;
         out.figures(&paths);
     }
@@ -354,22 +346,19 @@ pub(crate) fn mle_settings(study: &Study) -> gearwhirl::analysis::lyapunov::Bene
 /// points saved by another version (whose exponent or fields may differ).
 const POINT_FORMAT: &str = concat!("gearwhirl ", env!("CARGO_PKG_VERSION"), " point format 2");
 
-/// The state components a sweep point is classified on: x_b, x_r, x_g.
-const CLASS_COMPONENTS: [usize; 3] = [0, 4, 6];
-
 /// The classification of a sweep point from its section (x_b, x_r, x_g), its run's error
 /// estimate and its exponent with the exponent's spread.
-pub(crate) fn classification_of(p: &SweepPoint) -> Option<Classification> {
+pub(crate) fn classification_of(p: &SweepPoint, components: &[usize]) -> Option<Classification> {
     let settings = ClassifySettings {
         significance: gearwhirl::config::POINT_LYAPUNOV_SIGNIFICANCE,
         ..ClassifySettings::default()
     };
-    p.classify(&CLASS_COMPONENTS, &settings)
+    p.classify(components, &settings)
 }
 
 /// The class of a sweep point ([`classification_of`]).
-pub(crate) fn class_of(p: &SweepPoint) -> Option<ResponseClass> {
-    classification_of(p).map(|c| c.class)
+pub(crate) fn class_of(p: &SweepPoint, components: &[usize]) -> Option<ResponseClass> {
+    classification_of(p, components).map(|c| c.class)
 }
 
 /// The study at a grid cell (two parameters set).
@@ -444,7 +433,7 @@ fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
     for p in &d.points {
         let k = p.index;
         let (vx, vy) = (x.1[k % x.1.len()], y.1[k / x.1.len()]);
-        let class = class_of(p);
+        let class = class_of(p, M::classification_components());
         lines.push(format!(
             "{vx:?},{vy:?},{},{},{},{},{}",
             p.status.label,
@@ -533,8 +522,12 @@ fn check_values(study: &Study, param: &SweepParameter, values: &[f64]) -> Result
 
 /// One sweep point as JSON; the Poincaré points only when asked (the manifest refers to the
 /// CSV instead, which keeps a 1 000-point sweep's memory small).
-fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value {
-    let c = classification_of(p);
+fn point_json<M: RotorModel<N>, const N: usize>(
+    p: &SweepPoint,
+    file: Option<&str>,
+    with_poincare: bool,
+) -> Value {
+    let c = classification_of(p, M::classification_components());
     let mut v = json!({
         "value": p.value,
         "branch": p.branch.name(),
@@ -554,7 +547,7 @@ fn point_json(p: &SweepPoint, file: Option<&str>, with_poincare: bool) -> Value 
         "file": file,
     });
     if with_poincare {
-        v["poincare"] = poincare_json(&p.section);
+        v["poincare"] = poincare_json(M::section_signals(), &p.section);
     }
     v
 }
@@ -593,7 +586,7 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize, const N2: usize>(
         .points
         .iter()
         .map(|p| {
-            let c = classification_of(p);
+            let c = classification_of(p, M::classification_components());
             format!(
                 "{:?},{},{},{},{},{:?},{},{},{},{},{},{},\"{}\",\"{}\"",
                 p.value,
@@ -626,7 +619,16 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize, const N2: usize>(
             status_rows.join("\n")
         ),
     )?;
-    let paths = figures::bifurcation(&out.dir, name, param, d, signals, names, study)?;
+    let paths = figures::bifurcation(
+        &out.dir,
+        name,
+        param,
+        d,
+        signals,
+        names,
+        M::classification_components(),
+        study,
+    )?;
     out.figures(&paths);
     Ok(json!({
         "kind": "bifurcation",
@@ -635,7 +637,7 @@ fn write_bifurcation<M: RotorModel<N>, const N: usize, const N2: usize>(
         "parameter_label": param.label(),
         "continuation": d.continuation,
         "failures": d.failures(),
-        "points": d.points.iter().map(|p| point_json(p, Some(&csv), false)).collect::<Vec<_>>(),
+        "points": d.points.iter().map(|p| point_json::<M, N>(p, Some(&csv), false)).collect::<Vec<_>>(),
     }))
 }
 
@@ -714,7 +716,8 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
             }
             let file = format!("{name}.csv");
             text.push_str(
-                &serde_json::to_string(&point_json(p, Some(&file), true)).expect("serialisable"),
+                &serde_json::to_string(&point_json::<M, N>(p, Some(&file), true))
+                    .expect("serialisable"),
             );
         }
         text.push_str("]}");
@@ -1016,7 +1019,15 @@ fn orbits<M: RotorModel<N>, const N: usize, const N2: usize>(
         }
         cases.push((*v, r));
     }
-    let paths = figures::orbits(&out.dir, name, param, &cases, revolutions_shown, study)?;
+    let paths = figures::orbits(
+        &out.dir,
+        name,
+        param,
+        &cases,
+        revolutions_shown,
+        study,
+        M::bodies(),
+    )?;
     out.figures(&paths);
     Ok(json!({ "kind": "orbits", "name": name, "parameter": param.short(), "points": summaries }))
 }

@@ -6,6 +6,7 @@ use gearwhirl::analysis::classify::ResponseClass;
 use gearwhirl::analysis::response::Response;
 use gearwhirl::analysis::spectrum::{amplitude_spectrum, Spectrum, Window};
 use gearwhirl::config::{FigureFormat, Study, SweepParameter};
+use gearwhirl::family::Body;
 use gearwhirl::integrate::observers::Recorder;
 use gearwhirl_plot::{
     bifurcation_figure_classified, orbit_poincare_figure, spectrum_figure, time_series_figure,
@@ -13,14 +14,6 @@ use gearwhirl_plot::{
 };
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
-
-/// The bodies whose centre orbits are drawn: (name, x index, y index, x label, y label).
-const BODIES: [(&str, usize, usize, &str, &str); 4] = [
-    ("bearing centre B", 0, 1, "x_b / C", "y_b / C"),
-    ("journal J", 2, 3, "x_j / C", "y_j / C"),
-    ("rotor centre R", 4, 5, "x_r / C", "y_r / C"),
-    ("gear centre G", 6, 7, "x_g / C", "y_g / C"),
-];
 
 fn formats(study: &Study) -> Vec<Format> {
     study
@@ -106,20 +99,21 @@ pub fn simulation_figures<const N: usize>(
     signals: &[usize],
     names: &[&str],
     spectra: &[Spectrum],
+    body_list: &[Body],
 ) -> Result<Vec<PathBuf>, Failure> {
     let spr = study.response.steps_per_revolution;
-    let bodies: Vec<OrbitBody> = BODIES
+    let bodies: Vec<OrbitBody> = body_list
         .iter()
-        .map(|&(name, _, _, xl, yl)| OrbitBody {
-            name,
-            x_label: xl,
-            y_label: yl,
+        .map(|b| OrbitBody {
+            name: b.name,
+            x_label: b.x_label,
+            y_label: b.y_label,
         })
         .collect();
     let revs = study.response.recorded_revolutions.min(20);
-    let cases = vec![BODIES
+    let cases = vec![body_list
         .iter()
-        .map(|&(_, xi, yi, _, _)| orbit_case(r, series, xi, yi, revs, spr))
+        .map(|b| orbit_case(r, series, b.x, b.y, revs, spr))
         .collect()];
     let mut fig = orbit_poincare_figure("s", &[study.speed_ratio], &bodies, &cases);
     fig.title = Some(format!(
@@ -181,8 +175,8 @@ pub fn simulation_figures<const N: usize>(
     Ok(paths)
 }
 
-fn classes(p: &gearwhirl::analysis::bifurcation::SweepPoint) -> u8 {
-    crate::commands::class_of(p)
+fn classes(p: &gearwhirl::analysis::bifurcation::SweepPoint, components: &[usize]) -> u8 {
+    crate::commands::class_of(p, components)
         .unwrap_or(ResponseClass::NonPeriodic)
         .colour_index()
 }
@@ -196,6 +190,7 @@ pub fn bifurcation(
     d: &BifurcationDiagram,
     signals: &[usize],
     names: &[&str],
+    components: &[usize],
     study: &Study,
 ) -> Result<Vec<PathBuf>, Failure> {
     let xlabel = param.label();
@@ -205,7 +200,7 @@ pub fn bifurcation(
         if both {
             u8::from(p.branch == Branch::Backward)
         } else {
-            classes(p)
+            classes(p, components)
         }
     };
     let panels: Vec<(String, Vec<ClassedPoint>)> = signals
@@ -254,33 +249,34 @@ pub fn orbits<const N: usize>(
     cases: &[(f64, Response<N>)],
     revolutions_shown: u32,
     study: &Study,
+    body_list: &[Body],
 ) -> Result<Vec<PathBuf>, Failure> {
-    let bodies: Vec<OrbitBody> = BODIES
+    let bodies: Vec<OrbitBody> = body_list
         .iter()
-        .map(|&(name, _, _, xl, yl)| OrbitBody {
-            name,
-            x_label: xl,
-            y_label: yl,
+        .map(|b| OrbitBody {
+            name: b.name,
+            x_label: b.x_label,
+            y_label: b.y_label,
         })
         .collect();
     let values: Vec<f64> = cases.iter().map(|(v, _)| *v).collect();
     let rows: Vec<Vec<OrbitCase>> = cases
         .iter()
         .map(|(_, r)| match (&r.series, r.report.status.is_ok()) {
-            (Some(series), true) => BODIES
+            (Some(series), true) => body_list
                 .iter()
-                .map(|&(_, xi, yi, _, _)| {
+                .map(|b| {
                     orbit_case(
                         r,
                         series,
-                        xi,
-                        yi,
+                        b.x,
+                        b.y,
                         revolutions_shown,
                         study.response.steps_per_revolution,
                     )
                 })
                 .collect(),
-            _ => vec![OrbitCase::default(); BODIES.len()],
+            _ => vec![OrbitCase::default(); body_list.len()],
         })
         .collect();
     let mut fig = orbit_poincare_figure(&param.short(), &values, &bodies, &rows);

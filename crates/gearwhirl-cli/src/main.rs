@@ -5,6 +5,7 @@
 
 mod commands;
 mod figures;
+mod gear_pair;
 mod output;
 mod progress;
 mod reference;
@@ -223,7 +224,10 @@ impl Command {
             | Command::Lyapunov { study, .. }
             | Command::Dimension { study, .. }
             | Command::Embed { study, .. }
-            | Command::Map { study, .. } => study.threads,
+            | Command::Map { study, .. }
+            | Command::Equilibrium { study }
+            | Command::Stability { study }
+            | Command::Response { study, .. } => study.threads,
             Command::Keys { .. } => None,
         }
     }
@@ -253,6 +257,26 @@ fn main() -> ExitCode {
         return report(f);
     }
     let result = match cli.command {
+        Command::Simulate { study } if gear_pair::selected(&study) => gear_pair::simulate(&study),
+        Command::Run { study, .. } if gear_pair::selected(&study) => gear_pair::run(&study),
+        Command::Keys { preset } if preset.as_deref() == Some(gear_pair_preset()) => {
+            gear_pair::keys()
+        }
+        Command::Equilibrium { study } => {
+            gear_pair_only(&study, "equilibrium").and_then(|s| gear_pair::equilibrium(&s))
+        }
+        Command::Stability { study } => {
+            gear_pair_only(&study, "stability").and_then(|s| gear_pair::stability(&s))
+        }
+        Command::Response {
+            study,
+            param,
+            from,
+            to,
+            steps,
+            one_way,
+        } => gear_pair_only(&study, "response")
+            .and_then(|s| gear_pair::response(&s, &param, from, to, steps, one_way)),
         Command::Simulate { study } => commands::simulate(&study),
         Command::Bifurcation {
             study,
@@ -326,6 +350,43 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(f) => report(f),
+    }
+}
+
+fn gear_pair_preset() -> &'static str {
+    gearwhirl::gear_pair::study::PRESET
+}
+
+/// The arguments of a command that only the gear-pair family has: with neither a study file
+/// nor `--preset`, the gear pair's defaults; another family's preset is refused, naming the
+/// commands that take it.
+fn gear_pair_only(args: &StudyArgs, command: &str) -> Result<StudyArgs, Failure> {
+    if gear_pair::selected(args) {
+        return Ok(args.clone());
+    }
+    let named = match (&args.study, &args.preset) {
+        (None, None) => None,
+        (_, Some(p)) => Some(p.clone()),
+        (Some(path), None) => Some(
+            std::fs::read_to_string(path)
+                .ok()
+                .and_then(|t| gearwhirl::family::preset_of_toml(&t))
+                .unwrap_or_else(|| "water-gear-rotor".into()),
+        ),
+    };
+    match named {
+        None => {
+            let mut a = args.clone();
+            a.preset = Some(gear_pair_preset().into());
+            Ok(a)
+        }
+        Some(p) => {
+            let info = gearwhirl::family::preset(&p)?;
+            gearwhirl::family::require_command(info, command)?;
+            Err(Failure::Input(format!(
+                "`gearwhirl {command}` for the preset `{p}` is not implemented in this version"
+            )))
+        }
     }
 }
 

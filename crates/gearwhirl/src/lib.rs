@@ -12,6 +12,7 @@ pub mod analysis;
 pub mod autodiff;
 pub mod config;
 pub mod error;
+pub mod family;
 pub mod integrate;
 pub mod io;
 pub mod model;

@@ -5,7 +5,7 @@
 //! total generalised force `f(t, q, q̇)` (everything but inertia: external loads, nonlinear
 //! contact and film forces, minus the linear damping and stiffness terms), and optionally its
 //! tangent matrices `K_T = −∂f/∂q` and `C_T = −∂f/∂q̇`. Implicit integrators
-//! ([`crate::integrate::newmark`]) and the linear stability analysis use this form directly; the
+//! (`integrate::newmark`) and the linear stability analysis use this form directly; the
 //! Runge–Kutta integrators use the same model code through [`FirstOrder`], which stacks
 //! `x = [q, q̇]` and solves the mass matrix once. So a Newmark run and a DOPRI5 run of one model
 //! can be cross-checked with nothing restated.

@@ -8,22 +8,38 @@ use gearwhirl::analysis::lyapunov::{
 };
 use gearwhirl::reference::{Henon, Lorenz};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Allocations made by *this* thread. The test harness (output capture, the main thread)
+    /// allocates concurrently on other threads; the process-wide counter this test used before
+    /// saw those and failed under load (23 against 19 allocations, 2026-12-16). `const`
+    /// initialisation and a `Cell<usize>` mean the thread-local itself never allocates.
+    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count_one() {
+    // `try_with` fails only while the thread is being torn down; those calls are not ours.
+    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn thread_allocations() -> usize {
+    THREAD_ALLOCATIONS.with(|c| c.get())
+}
 
 // SAFETY: forwards to the system allocator, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count_one();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -44,9 +60,9 @@ fn settings(measured: u64, jacobian: JacobianSource) -> QrSettings {
 }
 
 fn count(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = thread_allocations();
     f();
-    ALLOCATIONS.load(Ordering::Relaxed) - before
+    thread_allocations() - before
 }
 
 /// Oracle: 10⁴ and 10⁵ measured steps (iterations) with 10 records each make exactly the same

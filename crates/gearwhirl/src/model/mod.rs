@@ -11,14 +11,13 @@ pub mod water_gear_rotor;
 pub mod water_gear_rotor_extended;
 
 use crate::error::InputError;
-use crate::system::DynamicalSystem;
+use crate::family::{Body, ModelFamily, SweepableParameter};
 use water_gear_rotor::{Groups, Options, Parameters, WaterGearRotor};
 use water_gear_rotor_extended::{ExtendedVariants, WaterGearRotorExtended};
 
-/// The common face of the seed-000 models, for generic drivers (CLI, sweeps).
-pub trait RotorModel<const N: usize>: DynamicalSystem<N> + Send + Sync + Sized {
-    /// Names of the `N` states (data-file column names).
-    fn state_names() -> &'static [&'static str; N];
+/// The common face of the seed-000 models, for generic drivers (CLI, sweeps): the family
+/// metadata ([`ModelFamily`]) plus how a seed-000 study builds the model.
+pub trait RotorModel<const N: usize>: ModelFamily<N> {
     /// Builds the model at speed ratio `s`.
     fn build(p: &Parameters, o: &Options, v: ExtendedVariants, s: f64) -> Result<Self, InputError>;
     /// The dimensionless groups in use.
@@ -46,9 +45,6 @@ const STATIC_FORCING: water_gear_rotor::Forcing = water_gear_rotor::Forcing {
 };
 
 impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
-    fn state_names() -> &'static [&'static str; water_gear_rotor::STATES] {
-        &water_gear_rotor::STATE_NAMES
-    }
     fn build(
         p: &Parameters,
         o: &Options,
@@ -77,9 +73,6 @@ impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
 }
 
 impl RotorModel<{ water_gear_rotor_extended::EXTENDED_STATES }> for WaterGearRotorExtended {
-    fn state_names() -> &'static [&'static str; water_gear_rotor_extended::EXTENDED_STATES] {
-        &water_gear_rotor_extended::EXTENDED_STATE_NAMES
-    }
     fn build(p: &Parameters, o: &Options, v: ExtendedVariants, s: f64) -> Result<Self, InputError> {
         WaterGearRotorExtended::new(p, o, v, s)
     }
@@ -102,3 +95,116 @@ impl RotorModel<{ water_gear_rotor_extended::EXTENDED_STATES }> for WaterGearRot
         STATIC_FORCING
     }
 }
+
+/// The bodies of the seed-000 models (the first eight coordinates are shared by both sizes).
+const ROTOR_BODIES: [Body; 4] = [
+    Body {
+        name: "bearing centre B",
+        x: 0,
+        y: 1,
+        x_label: "x_b / C",
+        y_label: "y_b / C",
+    },
+    Body {
+        name: "journal J",
+        x: 2,
+        y: 3,
+        x_label: "x_j / C",
+        y_label: "y_j / C",
+    },
+    Body {
+        name: "rotor centre R",
+        x: 4,
+        y: 5,
+        x_label: "x_r / C",
+        y_label: "y_r / C",
+    },
+    Body {
+        name: "gear centre G",
+        x: 6,
+        y: 7,
+        x_label: "x_g / C",
+        y_label: "y_g / C",
+    },
+];
+
+/// The six signals of a seed-000 run's `poincare` object.
+const ROTOR_SECTION_SIGNALS: [(&str, usize); 6] = [
+    ("x_b", 0),
+    ("y_b", 1),
+    ("x_g", 6),
+    ("y_g", 7),
+    ("x_r", 4),
+    ("y_r", 5),
+];
+
+/// Sweep points of the seed-000 models are classified on x_b, x_r, x_g.
+const ROTOR_CLASS_COMPONENTS: [usize; 3] = [0, 4, 6];
+
+/// The seed-000 sweep parameters (`crate::config::SweepParameter` parses them; any numeric
+/// study key is also accepted by its dotted path).
+const ROTOR_SWEEP_PARAMETERS: [SweepableParameter; 3] = [
+    SweepableParameter {
+        key: "s",
+        label: "speed ratio s = ω/ω_n",
+        unit: "1",
+    },
+    SweepableParameter {
+        key: "xi",
+        label: "rotor damping ratio ξ (xi_b, xi_j, xi_g, xi_m for the other bodies and the mesh)",
+        unit: "1",
+    },
+    SweepableParameter {
+        key: "<dotted key>",
+        label: "any numeric study key, e.g. parameters.mesh_stiffness_n_per_m",
+        unit: "the key's unit",
+    },
+];
+
+macro_rules! rotor_family {
+    ($model:ty, $n:expr, $names:expr) => {
+        impl ModelFamily<{ $n }> for $model {
+            const PRESET: &'static str = "water-gear-rotor";
+            fn state_names() -> &'static [&'static str; $n] {
+                &$names
+            }
+            fn bodies() -> &'static [Body] {
+                &ROTOR_BODIES
+            }
+            fn section_signals() -> &'static [(&'static str, usize)] {
+                &ROTOR_SECTION_SIGNALS
+            }
+            fn classification_components() -> &'static [usize] {
+                &ROTOR_CLASS_COMPONENTS
+            }
+            fn sweep_parameters() -> &'static [SweepableParameter] {
+                &ROTOR_SWEEP_PARAMETERS
+            }
+            fn initial_state(&self) -> [f64; $n] {
+                <$model>::default_initial_state(self)
+            }
+            fn summary(&self, x: &[f64; $n]) -> serde_json::Value {
+                let g = <$model>::groups(self);
+                serde_json::json!({
+                    "speed_ratio": g.speed_ratio,
+                    "spin_rad_s": g.spin_rad_s,
+                    "reynolds": g.reynolds,
+                    "turbulence_factor": g.turbulence_factor,
+                    "model_states": $n,
+                    "max_eccentricity_ratio": <Self as RotorModel<{ $n }>>::max_eccentricity(x),
+                })
+            }
+        }
+    };
+}
+
+rotor_family!(
+    WaterGearRotor,
+    water_gear_rotor::STATES,
+    water_gear_rotor::STATE_NAMES
+);
+rotor_family!(
+    WaterGearRotorExtended,
+    water_gear_rotor_extended::EXTENDED_STATES,
+    water_gear_rotor_extended::EXTENDED_STATE_NAMES
+);
