@@ -6,6 +6,7 @@
 //! first nine coordinates (`x_b, y_b, x_j, y_j, x_r, y_r, x_g, y_g, q`) have the same indices,
 //! so outputs and figures are written once for both.
 
+pub mod backlash_gear_pair;
 pub mod bearing;
 pub mod water_gear_rotor;
 pub mod water_gear_rotor_extended;

@@ -1,0 +1,533 @@
+//! The seed-001 spur gear pair with backlash on short journal bearings (spec
+//! `seed001-backlash-gear-pair.md` §2–§6).
+//!
+//! Six degrees of freedom q = [x_p, y_p, θ_p, x_g, y_g, θ_g] in SI units (m, rad), written as a
+//! [`SecondOrderSystem<6>`]: M q̈ = f(t, q, q̇) with M = diag(m_p, m_p, J_p, m_g, m_g, J_g) and
+//! f = F_m + F_bc + F_u + F_s − C q̇ − K q (spec §5).
+//!
+//! - Frame (spec §2.2): origin at the design pinion bearing centre, e₁ towards the design gear
+//!   bearing centre, e₂ = e₃ × e₁; x_i, y_i are journal displacements from their own (shifted)
+//!   bearing centres, θ_i vibratory rotations positive in each wheel's running sense.
+//! - The pinion spins at ω_p = s|ω_p| about +e₃ (s = +1 for "ccw"), the gear at
+//!   ω_g = −s|ω_p| z_p/z_g (spec §2.3). These signed speeds enter the bearings.
+//! - F_m: the two-flank mesh of [`mesh`] (spec §3). F_bc: n_b identical short bearings per
+//!   shaft, the signed Capone law [`capone_force_signed`] in units of μRL³/(4C²) times n_b
+//!   (spec §4). F_u: unbalance m_i ε_i ω_i² (cos, sin)(ω_i t + ψ_i) with signed ω_i. F_s:
+//!   gravity m_i g (cos γ, sin γ) (γ = `gravity_direction_deg`, default −90°) and the static
+//!   torques: pinion driving f_torq^p = T, f_torq^g = −T r_g^b/r_p^b; gear driving
+//!   f_torq^g = T, f_torq^p = −T r_p^b/r_g^b. K = diag(0, 0, κ_p, 0, 0, κ_g) acts on the
+//!   vibratory rotations about zero (the static torques are external loads, not a preload of
+//!   the shaft springs), C = diag(c_l, c_l, ς_p, c_l, c_l, ς_g).
+//! - Mesh damping c_m = 2 ζ_m √(k̄ m_e), m_e = J_p J_g/(J_p (r_g^b)² + J_g (r_p^b)²).
+//!
+//! The tangent is analytic for the mesh and the linear terms and uses central differences
+//! with the spec §4.2 steps (10⁻⁶C, 10⁻⁶C·max(|ω|, 1)) for the bearings.
+
+pub mod equilibrium;
+pub mod mesh;
+pub mod parameters;
+#[cfg(test)]
+mod tests;
+
+use crate::error::InputError;
+use crate::model::bearing::short::capone_force_signed;
+use crate::second_order::SecondOrderSystem;
+use crate::system::StateFault;
+use mesh::{GearGeometry, Mesh, MeshState, StiffnessWave};
+use parameters::{DrivingWheel, GearPairParameters, OperatingPoint};
+use std::f64::consts::TAU;
+
+/// Degrees of freedom.
+pub const DOF: usize = 6;
+/// First-order states (positions and velocities).
+pub const STATES: usize = 12;
+/// Index of x_p (pinion journal, along e₁) in q.
+pub const XP: usize = 0;
+/// Index of y_p (pinion journal, along e₂).
+pub const YP: usize = 1;
+/// Index of θ_p (pinion vibratory rotation, in its running sense).
+pub const TP: usize = 2;
+/// Index of x_g (gear journal, along e₁).
+pub const XG: usize = 3;
+/// Index of y_g (gear journal, along e₂).
+pub const YG: usize = 4;
+/// Index of θ_g (gear vibratory rotation, in its running sense).
+pub const TG: usize = 5;
+
+/// A 6 × 6 matrix (row-major nested arrays).
+pub type Matrix = crate::second_order::Matrix<DOF>;
+
+/// Names of the 12 first-order states (data-file column names).
+pub fn state_names() -> &'static [&'static str; STATES] {
+    &[
+        "x_p", "y_p", "theta_p", "x_g", "y_g", "theta_g", "xd_p", "yd_p", "thetad_p", "xd_g",
+        "yd_g", "thetad_g",
+    ]
+}
+
+/// Film-rupture limit of [`BacklashGearPair::check_state`]: an eccentricity ratio at which
+/// the closed-form film force is already ~10⁴ times its value at ε = 0.5 and its conditioning
+/// is lost as d = 1 − ε² → 0.
+pub const FILM_RUPTURE_ECCENTRICITY: f64 = 0.99;
+
+/// Relative central-difference step of the bearing tangent in positions (spec §4.2: 10⁻⁶C).
+const BEARING_POSITION_STEP: f64 = 1e-6;
+
+/// Explicit-time inputs at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearPairInputs {
+    /// Drive-side stiffness k(t) \[N/m\].
+    pub drive_stiffness: f64,
+    /// Back-side stiffness k_b(t) = k(t + γ_b T_m) \[N/m\].
+    pub back_stiffness: f64,
+    /// Static transmission error e(t) \[m\].
+    pub transmission_error: f64,
+    /// Its rate ė(t) \[m/s\].
+    pub transmission_error_rate: f64,
+    /// Unbalance forces [F_x^p, F_y^p, F_x^g, F_y^g] \[N\].
+    pub unbalance: [f64; 4],
+}
+
+/// The seed-001 backlash gear pair on journal bearings (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BacklashGearPair {
+    parameters: GearPairParameters,
+    operating: OperatingPoint,
+    geometry: GearGeometry,
+    wave: StiffnessWave,
+    mesh: Mesh,
+    omega_p: f64,
+    omega_g: f64,
+    omega_m: f64,
+    clearance: f64,
+    /// n_b μ R L³/(4C²) \[N·s\].
+    bearing_scale: f64,
+    mass: [f64; DOF],
+    static_force: [f64; DOF],
+    stiffness: [f64; DOF],
+    damping: [f64; DOF],
+    /// m_i ε_i ω_i² \[N\].
+    unbalance_amplitude: [f64; 2],
+    /// ψ_i \[rad\].
+    unbalance_phase: [f64; 2],
+    /// (e_n, φ_n \[rad\]) of the transmission-error harmonics.
+    ste: Vec<(f64, f64)>,
+}
+
+impl BacklashGearPair {
+    /// Builds the model, validating parameters and operating point first.
+    pub fn new(p: &GearPairParameters, op: &OperatingPoint) -> Result<Self, InputError> {
+        p.validate(op)?;
+        let geometry = GearGeometry::new(p);
+        let wave = StiffnessWave::new(p, geometry.contact_ratio);
+        let s = p.pinion_rotation.sign();
+        let speed = op.pinion_speed_rpm * TAU / 60.0;
+        let omega_p = s * speed;
+        let omega_g = -s * speed * f64::from(p.pinion_teeth) / f64::from(p.gear_teeth);
+        let omega_m = f64::from(p.pinion_teeth) * speed;
+        let (rp, rg) = (geometry.pinion_base_radius, geometry.gear_base_radius);
+        let (jp, jg) = (p.pinion_inertia_kg_m2, p.gear_inertia_kg_m2);
+        let m_e = jp * jg / (jp * rg * rg + jg * rp * rp);
+        let c_m = 2.0 * p.mesh_damping_ratio * (p.mesh_stiffness_n_per_m * m_e).sqrt();
+        let mesh = Mesh::new(p, &geometry, c_m);
+        let c = p.bearing_clearance_m;
+        let bearing_scale = f64::from(p.bearings_per_shaft)
+            * p.viscosity_pa_s
+            * p.bearing_radius_m
+            * p.bearing_length_m.powi(3)
+            / (4.0 * c * c);
+        let t = op.input_torque_nm;
+        let (tp, tg) = match p.driving_wheel {
+            DrivingWheel::Pinion => (t, -t * rg / rp),
+            DrivingWheel::Gear => (-t * rp / rg, t),
+        };
+        let (gs, gc) = p.gravity_direction_deg.to_radians().sin_cos();
+        let g = p.gravity_m_s2;
+        let (mp, mg) = (p.pinion_mass_kg, p.gear_mass_kg);
+        Ok(BacklashGearPair {
+            parameters: p.clone(),
+            operating: *op,
+            geometry,
+            wave,
+            mesh,
+            omega_p,
+            omega_g,
+            omega_m,
+            clearance: c,
+            bearing_scale,
+            mass: [mp, mp, jp, mg, mg, jg],
+            static_force: [mp * g * gc, mp * g * gs, tp, mg * g * gc, mg * g * gs, tg],
+            stiffness: [
+                0.0,
+                0.0,
+                p.pinion_torsional_stiffness_nm_per_rad,
+                0.0,
+                0.0,
+                p.gear_torsional_stiffness_nm_per_rad,
+            ],
+            damping: [
+                p.lateral_damping_ns_per_m,
+                p.lateral_damping_ns_per_m,
+                p.pinion_torsional_damping_nms_per_rad,
+                p.lateral_damping_ns_per_m,
+                p.lateral_damping_ns_per_m,
+                p.gear_torsional_damping_nms_per_rad,
+            ],
+            unbalance_amplitude: [
+                mp * p.pinion_unbalance_m * omega_p * omega_p,
+                mg * p.gear_unbalance_m * omega_g * omega_g,
+            ],
+            unbalance_phase: [
+                p.pinion_unbalance_phase_deg.to_radians(),
+                p.gear_unbalance_phase_deg.to_radians(),
+            ],
+            ste: p
+                .ste_m
+                .iter()
+                .map(|h| (h.amplitude_m, h.phase_deg.to_radians()))
+                .collect(),
+        })
+    }
+
+    /// The same parameters at another operating point (validated; for sweeps).
+    pub fn with_operating(&self, op: OperatingPoint) -> Result<Self, InputError> {
+        Self::new(&self.parameters, &op)
+    }
+
+    /// The parameters.
+    pub fn parameters(&self) -> &GearPairParameters {
+        &self.parameters
+    }
+
+    /// The operating point.
+    pub fn operating(&self) -> &OperatingPoint {
+        &self.operating
+    }
+
+    /// The gear geometry.
+    pub fn geometry(&self) -> &GearGeometry {
+        &self.geometry
+    }
+
+    /// The stiffness waveform.
+    pub fn stiffness_wave(&self) -> &StiffnessWave {
+        &self.wave
+    }
+
+    /// The mesh kernel.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Signed pinion speed ω_p = s|ω_p| \[rad/s\].
+    pub fn pinion_speed_rad_s(&self) -> f64 {
+        self.omega_p
+    }
+
+    /// Signed gear speed ω_g = −s|ω_p| z_p/z_g \[rad/s\].
+    pub fn gear_speed_rad_s(&self) -> f64 {
+        self.omega_g
+    }
+
+    /// Mesh frequency ω_m/2π = z_p|ω_p|/2π \[Hz\].
+    pub fn mesh_frequency_hz(&self) -> f64 {
+        self.omega_m / TAU
+    }
+
+    /// Mesh period T_m = 2π/ω_m \[s\].
+    pub fn mesh_period(&self) -> f64 {
+        TAU / self.omega_m
+    }
+
+    /// Signed static mesh force F_st \[N\]: T/r_p^b (pinion driving) or −T/r_g^b (gear driving).
+    pub fn static_mesh_force(&self) -> f64 {
+        self.geometry
+            .static_mesh_force(&self.parameters, self.operating.input_torque_nm)
+    }
+
+    /// Mesh damping c_m \[N·s/m\].
+    pub fn mesh_damping(&self) -> f64 {
+        self.mesh.damping()
+    }
+
+    /// Radial clearance C \[m\].
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// Static loads F_s = [m_p g cos γ, m_p g sin γ, f_torq^p, m_g g cos γ, m_g g sin γ,
+    /// f_torq^g] \[N, N·m\].
+    pub fn static_loads(&self) -> [f64; DOF] {
+        self.static_force
+    }
+
+    /// The time-averaged inputs of a quasistatic solve: k_d = k_b = k̄, e = e₀, ė = 0, no
+    /// unbalance.
+    pub fn static_inputs(&self) -> GearPairInputs {
+        GearPairInputs {
+            drive_stiffness: self.wave.mean,
+            back_stiffness: self.wave.mean,
+            transmission_error: self.parameters.ste_mean_m,
+            transmission_error_rate: 0.0,
+            unbalance: [0.0; 4],
+        }
+    }
+
+    /// Mesh phase at `t` in mesh periods (φ₀ + ω_m t/2π, not reduced).
+    pub fn mesh_phase(&self, t: f64) -> f64 {
+        self.parameters.mesh_phase + self.omega_m * t / TAU
+    }
+
+    /// The mesh state at `(t, q, q̇)` for post-processing.
+    pub fn mesh_state(&self, t: f64, q: &[f64; DOF], v: &[f64; DOF]) -> MeshState {
+        let u = self.inputs(t);
+        self.mesh_state_with(&u, q, v)
+    }
+
+    /// The mesh state with given inputs.
+    pub fn mesh_state_with(&self, u: &GearPairInputs, q: &[f64; DOF], v: &[f64; DOF]) -> MeshState {
+        self.mesh.state(
+            u.drive_stiffness,
+            u.back_stiffness,
+            u.transmission_error,
+            u.transmission_error_rate,
+            q,
+            v,
+        )
+    }
+
+    /// Effective backlash b_eff at `q` \[m\] (the selected form).
+    pub fn effective_backlash(&self, q: &[f64; DOF]) -> f64 {
+        self.mesh.effective_backlash(q)
+    }
+
+    /// Assembled backlash b₀ (journals centred) \[m\].
+    pub fn assembled_backlash(&self) -> f64 {
+        self.mesh.effective_backlash(&[0.0; DOF])
+    }
+
+    /// Journal eccentricity ratios (ε_p, ε_g) = |(x_i, y_i)|/C.
+    pub fn eccentricities(&self, q: &[f64; DOF]) -> (f64, f64) {
+        (
+            q[XP].hypot(q[YP]) / self.clearance,
+            q[XG].hypot(q[YG]) / self.clearance,
+        )
+    }
+
+    /// Film force on one journal \[N\]: n_b μRL³/(4C²) · Capone(x/C, y/C, ẋ/C, ẏ/C, ω).
+    #[inline]
+    fn journal_force(&self, x: f64, y: f64, xd: f64, yd: f64, omega: f64) -> [f64; 2] {
+        let ic = 1.0 / self.clearance;
+        let f = capone_force_signed(x * ic, y * ic, xd * ic, yd * ic, omega);
+        [self.bearing_scale * f[0], self.bearing_scale * f[1]]
+    }
+
+    /// Bearing forces on the journals, `[[F_x^p, F_y^p], [F_x^g, F_y^g]]` \[N\] (all n_b
+    /// bearings of each shaft).
+    pub fn bearing_forces(&self, q: &[f64; DOF], v: &[f64; DOF]) -> [[f64; 2]; 2] {
+        [
+            self.journal_force(q[XP], q[YP], v[XP], v[YP], self.omega_p),
+            self.journal_force(q[XG], q[YG], v[XG], v[YG], self.omega_g),
+        ]
+    }
+
+    /// Bearing force scale n_b μRL³/(4C²) \[N·s\].
+    pub fn bearing_scale(&self) -> f64 {
+        self.bearing_scale
+    }
+
+    /// Adds the bearing tangent (central differences, spec §4.2 steps) of one journal at
+    /// translation indices `(ix, iy)` to `k`, `c`.
+    fn add_bearing_tangent(
+        &self,
+        ix: usize,
+        iy: usize,
+        omega: f64,
+        q: &[f64; DOF],
+        v: &[f64; DOF],
+        k: &mut Matrix,
+        c: &mut Matrix,
+    ) {
+        let hq = BEARING_POSITION_STEP * self.clearance;
+        let hv = BEARING_POSITION_STEP * self.clearance * omega.abs().max(1.0);
+        let base = [q[ix], q[iy], v[ix], v[iy]];
+        for (col, idx) in [(0usize, ix), (1, iy)] {
+            let mut p = base;
+            let mut m = base;
+            p[col] += hq;
+            m[col] -= hq;
+            let fp = self.journal_force(p[0], p[1], p[2], p[3], omega);
+            let fm = self.journal_force(m[0], m[1], m[2], m[3], omega);
+            k[ix][idx] -= (fp[0] - fm[0]) / (2.0 * hq);
+            k[iy][idx] -= (fp[1] - fm[1]) / (2.0 * hq);
+            let mut p = base;
+            let mut m = base;
+            p[col + 2] += hv;
+            m[col + 2] -= hv;
+            let fp = self.journal_force(p[0], p[1], p[2], p[3], omega);
+            let fm = self.journal_force(m[0], m[1], m[2], m[3], omega);
+            c[ix][idx] -= (fp[0] - fm[0]) / (2.0 * hv);
+            c[iy][idx] -= (fp[1] - fm[1]) / (2.0 * hv);
+        }
+    }
+
+    /// Everything but the mesh: F_bc + F_u + F_s − C q̇ − K q, written into `f`.
+    #[inline]
+    fn non_mesh_force(
+        &self,
+        u: &GearPairInputs,
+        q: &[f64; DOF],
+        v: &[f64; DOF],
+        f: &mut [f64; DOF],
+    ) {
+        let [bp, bg] = self.bearing_forces(q, v);
+        for i in 0..DOF {
+            f[i] = self.static_force[i] - self.damping[i] * v[i] - self.stiffness[i] * q[i];
+        }
+        f[XP] += bp[0] + u.unbalance[0];
+        f[YP] += bp[1] + u.unbalance[1];
+        f[XG] += bg[0] + u.unbalance[2];
+        f[YG] += bg[1] + u.unbalance[3];
+    }
+}
+
+/// Greatest common divisor (for the common period of the unbalances).
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+impl SecondOrderSystem<DOF> for BacklashGearPair {
+    type Inputs = GearPairInputs;
+
+    fn inputs(&self, t: f64) -> GearPairInputs {
+        let phase = self.mesh_phase(t);
+        let mut e = self.parameters.ste_mean_m;
+        let mut e_dot = 0.0;
+        for (n, &(amp, phi)) in self.ste.iter().enumerate() {
+            let nw = (n + 1) as f64 * self.omega_m;
+            let (s, c) = (nw * t + phi).sin_cos();
+            e += amp * s;
+            e_dot += amp * nw * c;
+        }
+        let (sp, cp) = (self.omega_p * t + self.unbalance_phase[0]).sin_cos();
+        let (sg, cg) = (self.omega_g * t + self.unbalance_phase[1]).sin_cos();
+        let [ap, ag] = self.unbalance_amplitude;
+        GearPairInputs {
+            drive_stiffness: self.wave.at_phase(phase),
+            back_stiffness: self.wave.at_phase(phase + self.parameters.backside_phase),
+            transmission_error: e,
+            transmission_error_rate: e_dot,
+            unbalance: [ap * cp, ap * sp, ag * cg, ag * sg],
+        }
+    }
+
+    fn mass(&self) -> Matrix {
+        let mut m = [[0.0; DOF]; DOF];
+        for i in 0..DOF {
+            m[i][i] = self.mass[i];
+        }
+        m
+    }
+
+    #[inline]
+    fn force_with(
+        &self,
+        _t: f64,
+        u: &GearPairInputs,
+        q: &[f64; DOF],
+        v: &[f64; DOF],
+        f: &mut [f64; DOF],
+    ) {
+        self.non_mesh_force(u, q, v, f);
+        self.mesh.add_force(
+            u.drive_stiffness,
+            u.back_stiffness,
+            u.transmission_error,
+            u.transmission_error_rate,
+            q,
+            v,
+            f,
+        );
+    }
+
+    fn tangent_with(
+        &self,
+        _t: f64,
+        u: &GearPairInputs,
+        q: &[f64; DOF],
+        v: &[f64; DOF],
+        f: &mut [f64; DOF],
+        k: &mut Matrix,
+        c: &mut Matrix,
+    ) {
+        self.non_mesh_force(u, q, v, f);
+        for i in 0..DOF {
+            k[i] = [0.0; DOF];
+            c[i] = [0.0; DOF];
+            k[i][i] = self.stiffness[i];
+            c[i][i] = self.damping[i];
+        }
+        self.mesh.add_tangent(
+            u.drive_stiffness,
+            u.back_stiffness,
+            u.transmission_error,
+            u.transmission_error_rate,
+            q,
+            v,
+            f,
+            k,
+            c,
+        );
+        self.add_bearing_tangent(XP, YP, self.omega_p, q, v, k, c);
+        self.add_bearing_tangent(XG, YG, self.omega_g, q, v, k, c);
+    }
+
+    fn difference_scales(&self) -> ([f64; DOF], [f64; DOF]) {
+        let c = self.clearance;
+        let (rp, rg) = (
+            self.geometry.pinion_base_radius,
+            self.geometry.gear_base_radius,
+        );
+        let w = self.omega_p.abs();
+        (
+            [c, c, c / rp, c, c, c / rg],
+            [c * w, c * w, c * w / rp, c * w, c * w, c * w / rg],
+        )
+    }
+
+    /// The mesh period when there is no unbalance; with unbalance the common period of the
+    /// mesh and the unbalanced shafts: z_p T_m (pinion only), z_g T_m (gear only) or
+    /// lcm(z_p, z_g) T_m (both). Transmission-error harmonics have periods T_m/n.
+    fn input_period(&self) -> Option<f64> {
+        let zp = u64::from(self.parameters.pinion_teeth);
+        let zg = u64::from(self.parameters.gear_teeth);
+        let multiple = match (
+            self.parameters.pinion_unbalance_m > 0.0,
+            self.parameters.gear_unbalance_m > 0.0,
+        ) {
+            (false, false) => 1,
+            (true, false) => zp,
+            (false, true) => zg,
+            (true, true) => zp / gcd(zp, zg) * zg,
+        };
+        Some(multiple as f64 * self.mesh_period())
+    }
+
+    fn check_state(&self, q: &[f64; DOF], v: &[f64; DOF]) -> Result<(), StateFault> {
+        if let Some(index) = q.iter().chain(v.iter()).position(|x| !x.is_finite()) {
+            return Err(StateFault::NonFinite { index });
+        }
+        let (ep, eg) = self.eccentricities(q);
+        let e = ep.max(eg);
+        if e >= FILM_RUPTURE_ECCENTRICITY {
+            return Err(StateFault::FilmRupture {
+                eccentricity_ratio: e,
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,1 @@
+//! Model-level tests of the backlash gear pair.
