@@ -377,14 +377,270 @@ pub fn continuation(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::backlash_gear_pair::parameters::{GearPairParameters, OperatingPoint};
+    use crate::model::backlash_gear_pair::parameters::{
+        BacklashForm, GearPairParameters, OperatingPoint, RotationSense,
+    };
+    use std::f64::consts::PI;
 
+    fn at(p: &GearPairParameters, rpm: f64, torque: f64) -> BacklashGearPair {
+        BacklashGearPair::new(
+            p,
+            &OperatingPoint {
+                pinion_speed_rpm: rpm,
+                input_torque_nm: torque,
+            },
+        )
+        .unwrap()
+    }
+
+    /// Bound on the residual implied by the stopping rule: the stiffest row (k̄ = 4e8 N/m)
+    /// times the step tolerance 1e-9 C = 1e-13 m gives 4e-5 N; quadratic convergence puts
+    /// the measured residual (~4e-14 N at the default point) far below it.
+    const RESIDUAL_BOUND: f64 = 4e-5;
+
+    /// Default point (10 000 rpm, 10 N·m), both backlash forms. Oracles: (1) the residual of
+    /// all six rows (the dropped θ_g row included, which the balanced torques satisfy) is
+    /// below [`RESIDUAL_BOUND`]; (2) quadratic convergence: in ≤ 8 iterations, and for
+    /// consecutive steps in the asymptotic range (1e-13 < e_{k+1}, e_k < 1e-2, units of C)
+    /// ln e_{k+1}/ln e_k ≥ 1.8; (3) torque balance of the pinion with κ = 0 and drive
+    /// contact: δ_d = F_st/k̄ (1e-9 relative); (4) each journal's attitude angle satisfies
+    /// Ocvirk's tan φ = π√(1−ε²)/(4ε) (spec §4.2; the static film force is exactly Ocvirk's;
+    /// 1e-9 relative on tan φ).
     #[test]
-    fn scratch() {
-        let m = BacklashGearPair::new(&GearPairParameters::default(), &OperatingPoint::default())
-            .unwrap();
-        let r = quasistatic_equilibrium(&m, None, &EquilibriumSettings::default()).unwrap();
-        eprintln!("{r:#?}");
-        eprintln!("fst/k {}", m.static_mesh_force() / 4e8);
+    fn default_equilibrium_converges_quadratically() {
+        for form in [BacklashForm::Linear, BacklashForm::Involute] {
+            let p = GearPairParameters {
+                backlash_form: form,
+                ..GearPairParameters::default()
+            };
+            let m = at(&p, 10_000.0, 10.0);
+            let r = quasistatic_equilibrium(&m, None, &EquilibriumSettings::default()).unwrap();
+            eprintln!(
+                "{form:?}: {} iterations, residual {:.2e}, steps {:?}",
+                r.iterations,
+                r.residual_norm,
+                &r.step_history[..r.iterations]
+            );
+            assert!(r.residual_norm < RESIDUAL_BOUND);
+            assert!(r.iterations <= 8);
+            let h = &r.step_history[..r.iterations];
+            let mut checked = 0;
+            for w in h.windows(2) {
+                if w[0] < 1e-2 && w[1] > 1e-13 {
+                    assert!(w[1].ln() / w[0].ln() >= 1.8, "{h:?}");
+                    checked += 1;
+                }
+            }
+            assert!(checked >= 1, "{h:?}");
+            assert_eq!(r.mesh.state, ContactState::Drive);
+            assert!(!r.wedged);
+            let st = m.static_mesh_force() / 4e8;
+            assert!((r.static_transmission_error_m / st - 1.0).abs() < 1e-9);
+            for j in [r.pinion, r.gear] {
+                let e = j.eccentricity_ratio;
+                let ocvirk = PI * (1.0 - e * e).sqrt() / (4.0 * e);
+                let tan = j.attitude_angle_deg.to_radians().tan();
+                assert!((tan / ocvirk - 1.0).abs() < 1e-9, "{j:?}");
+                assert!(j.attitude_angle_deg > 0.0 && j.attitude_angle_deg < 90.0);
+            }
+            assert!((r.assembled_backlash_m - 50e-6).abs() < 1e-18);
+            let dx = r.q[XG] - r.q[XP];
+            assert_eq!(r.centre_distance_change_m, dx);
+        }
+    }
+
+    /// Spec §6/§10 test 8: up- and down-continuation over 1 000 … 30 000 rpm give the same
+    /// equilibrium where it is unique. Tolerance: 1e-8 C on translations and 1e-10 relative
+    /// on θ_p (10× the Newton step tolerance; the final quadratic step leaves far less).
+    /// Every point converges within 8 iterations from its neighbour (the first, from the
+    /// centred default guess at ε ≈ 0.6, within 15: its first steps are step-limited).
+    #[test]
+    fn up_and_down_speed_continuation_agree() {
+        let p = GearPairParameters::default();
+        let speeds: Vec<f64> = (1..=30).map(|k| 1000.0 * k as f64).collect();
+        let c = p.bearing_clearance_m;
+        let sweep = continuation(
+            |rpm| {
+                BacklashGearPair::new(
+                    &p,
+                    &OperatingPoint {
+                        pinion_speed_rpm: rpm,
+                        input_torque_nm: 10.0,
+                    },
+                )
+            },
+            &speeds,
+            &EquilibriumSettings::default(),
+        );
+        assert_eq!(sweep.up.len(), speeds.len());
+        for (u, d) in sweep.up.iter().zip(sweep.down.iter().rev()) {
+            assert_eq!(u.value, d.value);
+            let (a, b) = (u.result.as_ref().unwrap(), d.result.as_ref().unwrap());
+            eprintln!(
+                "{} rpm: eps {:.4} {:.4}, iterations up {} down {}",
+                u.value,
+                a.pinion.eccentricity_ratio,
+                a.gear.eccentricity_ratio,
+                a.iterations,
+                b.iterations
+            );
+            let first = u.value == speeds[0];
+            assert!((a.iterations <= 8 || first) && a.iterations <= 15 && b.iterations <= 8);
+            for i in [XP, YP, XG, YG] {
+                assert!((a.q[i] - b.q[i]).abs() < 1e-8 * c, "{} rpm", u.value);
+            }
+            assert!((a.q[TP] / b.q[TP] - 1.0).abs() < 1e-10);
+        }
+        // The film stiffens with speed: the pinion eccentricity falls monotonically.
+        let eps: Vec<f64> = sweep
+            .up
+            .iter()
+            .map(|p| p.result.as_ref().unwrap().pinion.eccentricity_ratio)
+            .collect();
+        assert!(eps.windows(2).all(|w| w[1] < w[0]), "{eps:?}");
+    }
+
+    /// The mirror relation of spec §4.2 for the whole layout: the CW model with gravity along
+    /// +e₂ is the reflection y → −y of the CCW model with gravity along −e₂, so its
+    /// equilibrium is (x_p, −y_p, θ_p, x_g, −y_g, θ_g) of the CCW one, with equal
+    /// eccentricities and attitude angles (each measured in its own journal's rotation
+    /// sense). Tolerance 1e-9 C and 1e-10 relative (Newton tolerance; both runs take the same
+    /// mirrored iterates, so the measured difference is round-off).
+    #[test]
+    fn cw_equilibrium_mirrors_ccw() {
+        let ccw = GearPairParameters::default();
+        let cw = GearPairParameters {
+            pinion_rotation: RotationSense::Cw,
+            gravity_direction_deg: 90.0,
+            ..ccw.clone()
+        };
+        let s = EquilibriumSettings::default();
+        let a = quasistatic_equilibrium(&at(&ccw, 8000.0, 20.0), None, &s).unwrap();
+        let b = quasistatic_equilibrium(&at(&cw, 8000.0, 20.0), None, &s).unwrap();
+        let c = ccw.bearing_clearance_m;
+        let mirror = [1.0, -1.0, 1.0, 1.0, -1.0, 1.0];
+        for i in [XP, YP, XG, YG] {
+            assert!((b.q[i] - mirror[i] * a.q[i]).abs() < 1e-9 * c);
+        }
+        assert!((b.q[TP] / a.q[TP] - 1.0).abs() < 1e-10);
+        assert!((a.pinion.attitude_angle_deg - b.pinion.attitude_angle_deg).abs() < 1e-6);
+        assert!((a.gear.attitude_angle_deg - b.gear.attitude_angle_deg).abs() < 1e-6);
+        // With gravity kept along −e₂ the CW layout is not a mirror image: the equilibria
+        // differ (the journals' y displacements are not opposite).
+        let cw_down = GearPairParameters {
+            pinion_rotation: RotationSense::Cw,
+            ..ccw.clone()
+        };
+        let d = quasistatic_equilibrium(&at(&cw_down, 8000.0, 20.0), None, &s).unwrap();
+        assert!((d.q[YP] + a.q[YP]).abs() > 1e-3 * c);
+    }
+
+    /// Spec §8.1 self-adaptation: with the gear bearing 150 µm towards the pinion the
+    /// assembled backlash is b₀ = b′ − 2 sin α·150 µm = −52.6 µm (exact to 1e-12 m); the
+    /// journals slide apart at equilibrium, so b_eff > b₀, and a stiffer film at higher speed
+    /// allows less adaptation (b_eff at 30 000 rpm below b_eff at 3 000 rpm). The solver
+    /// reports `wedged` consistently with the contact state.
+    #[test]
+    fn journals_adapt_to_a_tight_assembly() {
+        let p = GearPairParameters {
+            gear_bearing_shift_x_m: -150e-6,
+            ..GearPairParameters::default()
+        };
+        let b0 = 50e-6 - 2.0 * 20f64.to_radians().sin() * 150e-6;
+        let s = EquilibriumSettings::default();
+        let slow = quasistatic_equilibrium(&at(&p, 3000.0, 10.0), None, &s).unwrap();
+        let fast = quasistatic_equilibrium(&at(&p, 30_000.0, 10.0), None, &s).unwrap();
+        eprintln!(
+            "b0 {:.3e}: b_eff {:.3e} (3000 rpm, {:?}), {:.3e} (30000 rpm, {:?})",
+            b0,
+            slow.effective_backlash_m,
+            slow.mesh.state,
+            fast.effective_backlash_m,
+            fast.mesh.state
+        );
+        for r in [&slow, &fast] {
+            assert!((r.assembled_backlash_m - b0).abs() < 1e-12);
+            assert!(r.effective_backlash_m > b0);
+            assert!(r.residual_norm < RESIDUAL_BOUND);
+            assert_eq!(r.wedged, r.mesh.state == ContactState::Wedged);
+        }
+        assert!(fast.effective_backlash_m < slow.effective_backlash_m);
+    }
+
+    /// With both torsional supports stiff all six coordinates are solved, and zero torque is
+    /// admissible (the journals' sag may still bring the drive flanks into light contact:
+    /// the torque balance κ_p θ_p = −r_p^b F_dyn holds to [`RESIDUAL_BOUND`]). With torque, the gear
+    /// row is solved too: κ_g θ_g balances the mesh and load torques (residual bound).
+    #[test]
+    fn six_unknowns_with_torsional_supports() {
+        let p = GearPairParameters {
+            pinion_torsional_stiffness_nm_per_rad: 1e4,
+            gear_torsional_stiffness_nm_per_rad: 3e4,
+            ..GearPairParameters::default()
+        };
+        let s = EquilibriumSettings::default();
+        let free = quasistatic_equilibrium(&at(&p, 10_000.0, 0.0), None, &s).unwrap();
+        assert!(free.residual_norm < RESIDUAL_BOUND);
+        // Torque balance about each shaft: κ_p θ_p = −r_p^b F_dyn, κ_g θ_g = r_g^b F_dyn.
+        let g = at(&p, 10_000.0, 0.0);
+        let f = free.mesh.dynamic_force_n;
+        let rp = g.geometry().pinion_base_radius;
+        assert!((1e4 * free.q[TP] + rp * f).abs() < RESIDUAL_BOUND);
+        let loaded = quasistatic_equilibrium(&at(&p, 10_000.0, 10.0), None, &s).unwrap();
+        assert!(loaded.residual_norm < RESIDUAL_BOUND);
+        assert!(loaded.q[TG] != 0.0);
+    }
+
+    /// Errors name the quantity: a guess with the teeth separated and no torsional support
+    /// gives `SingularTorsion` (the torsion rows of K_T vanish); too few iterations give
+    /// `NotConverged` with the iteration count and a positive residual; an invalid operating
+    /// point in a sweep becomes that point's `Input` error naming the field, and the sweep
+    /// goes on.
+    #[test]
+    fn failures_are_named() {
+        let p = GearPairParameters::default();
+        let m = at(&p, 10_000.0, 10.0);
+        let mut guess = [0.0; DOF];
+        guess[TP] = -20e-6 / m.geometry().pinion_base_radius;
+        let e = quasistatic_equilibrium(&m, Some(guess), &EquilibriumSettings::default());
+        assert!(
+            matches!(
+                e,
+                Err(EquilibriumError::SingularTorsion { iteration: 1, .. })
+            ),
+            "{e:?}"
+        );
+        let few = EquilibriumSettings {
+            max_iterations: 2,
+            ..EquilibriumSettings::default()
+        };
+        match quasistatic_equilibrium(&m, None, &few) {
+            Err(EquilibriumError::NotConverged {
+                iterations,
+                residual,
+                ..
+            }) => assert!(iterations == 2 && residual > 0.0),
+            other => panic!("{other:?}"),
+        }
+        let sweep = continuation(
+            |t| {
+                BacklashGearPair::new(
+                    &p,
+                    &OperatingPoint {
+                        pinion_speed_rpm: 10_000.0,
+                        input_torque_nm: t,
+                    },
+                )
+            },
+            &[5.0, 0.0, 20.0],
+            &EquilibriumSettings::default(),
+        );
+        match &sweep.up[1].result {
+            Err(EquilibriumError::Input(InputError::OutOfRange { field, .. })) => {
+                assert_eq!(field, "operating.input_torque_nm")
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(sweep.up[2].result.is_ok() && sweep.down[0].result.is_ok());
     }
 }

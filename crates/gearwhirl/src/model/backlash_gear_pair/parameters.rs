@@ -571,3 +571,289 @@ pub fn parameter_keys() -> &'static [(&'static str, &'static str, &'static str)]
         ),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(p: &GearPairParameters, o: &OperatingPoint) -> String {
+        match p.validate(o) {
+            Err(InputError::OutOfRange { field, .. }) => field,
+            other => panic!("expected a range error, got {other:?}"),
+        }
+    }
+
+    /// The §9.2 default set is valid and survives a TOML round trip; enum keys take their
+    /// lower-case spellings; an unknown key is refused (deny_unknown_fields) and an omitted
+    /// key takes its default.
+    #[test]
+    fn defaults_round_trip_and_keys_parse() {
+        let p = GearPairParameters::default();
+        let o = OperatingPoint::default();
+        p.validate(&o).unwrap();
+        let text = toml::to_string(&p).unwrap();
+        assert_eq!(toml::from_str::<GearPairParameters>(&text).unwrap(), p);
+        let q: GearPairParameters = toml::from_str(
+            "pinion_rotation = \"cw\"\nmesh_stiffness_waveform = \"fourier\"\n\
+             backlash_form = \"involute\"\ndriving_wheel = \"gear\"\n\
+             ste_m = [{ amplitude_m = 1e-6, phase_deg = 30.0 }]\n",
+        )
+        .unwrap();
+        assert_eq!(q.pinion_rotation, RotationSense::Cw);
+        assert_eq!(q.mesh_stiffness_waveform, StiffnessWaveform::Fourier);
+        assert_eq!(q.backlash_form, BacklashForm::Involute);
+        assert_eq!(q.driving_wheel, DrivingWheel::Gear);
+        assert_eq!(q.ste_m.len(), 1);
+        assert_eq!(q.module_m, 3e-3);
+        assert!(toml::from_str::<GearPairParameters>("module = 3e-3").is_err());
+        let op: OperatingPoint = toml::from_str("pinion_speed_rpm = 5000.0").unwrap();
+        assert_eq!(op.input_torque_nm, 10.0);
+        let keys = parameter_keys();
+        assert!(keys.iter().any(|k| k.0 == "gear_bearing_shift_x_m"));
+        // Every serialised key is documented.
+        for line in text.lines() {
+            if let Some((k, _)) = line.split_once(" = ") {
+                assert!(keys.iter().any(|d| d.0 == k.trim()), "undocumented key {k}");
+            }
+        }
+    }
+
+    /// Each bad input gives a range error naming its field (brief: teeth < 5, pressure angle
+    /// outside (0°, 45°), clearance ≤ 0, non-finite values, masses ≤ 0, no bearings, speed ≤
+    /// 0, zero torque with κ = 0, an impossible contact ratio, overlapping base circles).
+    #[test]
+    fn bad_inputs_name_their_field() {
+        let o = OperatingPoint::default();
+        let d = GearPairParameters::default;
+        let cases: Vec<(GearPairParameters, &str)> = vec![
+            (
+                GearPairParameters {
+                    pinion_teeth: 4,
+                    ..d()
+                },
+                "parameters.pinion_teeth",
+            ),
+            (
+                GearPairParameters {
+                    gear_teeth: 0,
+                    ..d()
+                },
+                "parameters.gear_teeth",
+            ),
+            (
+                GearPairParameters {
+                    pressure_angle_deg: 0.0,
+                    ..d()
+                },
+                "parameters.pressure_angle_deg",
+            ),
+            (
+                GearPairParameters {
+                    pressure_angle_deg: 45.0,
+                    ..d()
+                },
+                "parameters.pressure_angle_deg",
+            ),
+            (
+                GearPairParameters {
+                    bearing_clearance_m: 0.0,
+                    ..d()
+                },
+                "parameters.bearing_clearance_m",
+            ),
+            (
+                GearPairParameters {
+                    bearing_clearance_m: -1e-6,
+                    ..d()
+                },
+                "parameters.bearing_clearance_m",
+            ),
+            (
+                GearPairParameters {
+                    pinion_mass_kg: 0.0,
+                    ..d()
+                },
+                "parameters.pinion_mass_kg",
+            ),
+            (
+                GearPairParameters {
+                    gear_mass_kg: -3.0,
+                    ..d()
+                },
+                "parameters.gear_mass_kg",
+            ),
+            (
+                GearPairParameters {
+                    gear_inertia_kg_m2: f64::NAN,
+                    ..d()
+                },
+                "parameters.gear_inertia_kg_m2",
+            ),
+            (
+                GearPairParameters {
+                    mesh_phase: f64::INFINITY,
+                    ..d()
+                },
+                "parameters.mesh_phase",
+            ),
+            (
+                GearPairParameters {
+                    backlash_m: f64::NAN,
+                    ..d()
+                },
+                "parameters.backlash_m",
+            ),
+            (
+                GearPairParameters {
+                    viscosity_pa_s: 0.0,
+                    ..d()
+                },
+                "parameters.viscosity_pa_s",
+            ),
+            (
+                GearPairParameters {
+                    bearings_per_shaft: 0,
+                    ..d()
+                },
+                "parameters.bearings_per_shaft",
+            ),
+            (
+                GearPairParameters {
+                    stiffness_ratio: 0.5,
+                    ..d()
+                },
+                "parameters.stiffness_ratio",
+            ),
+            (
+                GearPairParameters {
+                    mesh_damping_ratio: -0.1,
+                    ..d()
+                },
+                "parameters.mesh_damping_ratio",
+            ),
+            (
+                GearPairParameters {
+                    mesh_stiffness_waveform: StiffnessWaveform::Fourier,
+                    mesh_stiffness_harmonics: 0,
+                    ..d()
+                },
+                "parameters.mesh_stiffness_harmonics",
+            ),
+            (
+                GearPairParameters {
+                    ste_m: vec![SteHarmonic {
+                        amplitude_m: f64::NAN,
+                        phase_deg: 0.0,
+                    }],
+                    ..d()
+                },
+                "parameters.ste_m[0].amplitude_m",
+            ),
+            (
+                GearPairParameters {
+                    gravity_m_s2: -9.81,
+                    ..d()
+                },
+                "parameters.gravity_m_s2",
+            ),
+            (
+                GearPairParameters {
+                    gear_bearing_shift_x_m: -6e-3,
+                    ..d()
+                },
+                "parameters.gear_bearing_shift_x_m",
+            ),
+        ];
+        for (p, field) in cases {
+            assert_eq!(field_of(&p, &o), field);
+        }
+        // A small pressure angle (5°) raises the derived contact ratio past 2.
+        let p = GearPairParameters {
+            pressure_angle_deg: 5.0,
+            ..d()
+        };
+        assert!(field_of(&p, &o).starts_with("parameters.contact_ratio"));
+        for (op, field) in [
+            (
+                OperatingPoint {
+                    pinion_speed_rpm: 0.0,
+                    ..o
+                },
+                "operating.pinion_speed_rpm",
+            ),
+            (
+                OperatingPoint {
+                    pinion_speed_rpm: -5.0,
+                    ..o
+                },
+                "operating.pinion_speed_rpm",
+            ),
+            (
+                OperatingPoint {
+                    input_torque_nm: f64::NAN,
+                    ..o
+                },
+                "operating.input_torque_nm",
+            ),
+            (
+                OperatingPoint {
+                    input_torque_nm: 0.0,
+                    ..o
+                },
+                "operating.input_torque_nm",
+            ),
+        ] {
+            assert_eq!(field_of(&d(), &op), field);
+        }
+        // Zero torque is fine when both torsional supports hold the wheels.
+        let held = GearPairParameters {
+            pinion_torsional_stiffness_nm_per_rad: 1e4,
+            gear_torsional_stiffness_nm_per_rad: 1e4,
+            ..d()
+        };
+        held.validate(&OperatingPoint {
+            input_torque_nm: 0.0,
+            ..o
+        })
+        .unwrap();
+    }
+
+    /// The backlash limit of [`GearPairParameters::validate`]: with the linear form the limit
+    /// is b′ + 2 sin α (s_x^g + 2·0.98 C) = −|F_st|/k̄, i.e. for the default set
+    /// b′_min = −2 sin α·1.96·C − F_st/k̄. A design backlash 1 nm above it is accepted, 1 nm
+    /// below refused naming `parameters.backlash_m` (oracle: the closed form; margin 1 nm ≫
+    /// round-off 1e-19 m). The involute limit is slightly looser (b(l) is convex, so the
+    /// relieved backlash is larger); checked by bisection-free bracketing at the linear
+    /// threshold.
+    #[test]
+    fn backlash_limit_is_the_relieved_interference() {
+        let o = OperatingPoint::default();
+        let p = GearPairParameters::default();
+        let g = GearGeometry::new(&p);
+        let f_st = o.input_torque_nm / g.pinion_base_radius;
+        let b_min =
+            -2.0 * g.pressure_angle.sin() * 2.0 * ADMISSIBLE_ECCENTRICITY * p.bearing_clearance_m
+                - f_st / p.mesh_stiffness_n_per_m;
+        let ok = GearPairParameters {
+            backlash_m: b_min + 1e-9,
+            ..p.clone()
+        };
+        ok.validate(&o).unwrap();
+        let bad = GearPairParameters {
+            backlash_m: b_min - 1e-9,
+            ..p.clone()
+        };
+        assert_eq!(field_of(&bad, &o), "parameters.backlash_m");
+        // The same interference made by a gear shift instead of a negative b′.
+        let shifted = GearPairParameters {
+            gear_bearing_shift_x_m: -(p.backlash_m - b_min + 1e-9) / (2.0 * g.pressure_angle.sin()),
+            ..p.clone()
+        };
+        assert_eq!(field_of(&shifted, &o), "parameters.backlash_m");
+        let involute = GearPairParameters {
+            backlash_form: BacklashForm::Involute,
+            ..bad
+        };
+        involute.validate(&o).unwrap();
+    }
+}
