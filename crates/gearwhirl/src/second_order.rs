@@ -101,6 +101,16 @@ pub trait SecondOrderSystem<const D: usize> {
     fn check_state(&self, _q: &[f64; D], _v: &[f64; D]) -> Result<(), StateFault> {
         Ok(())
     }
+
+    /// The contact state at `(t, q)` as a bit pattern (one bit, or a few, per non-smooth
+    /// switch: tooth contact on the drive or back flank, journal–bush contact). Integrators
+    /// that locate switches ([`crate::integrate::newmark`] with `locate_switches`) split a step
+    /// where the pattern changes. The pattern is a function of positions (and time) only, so a
+    /// bisection inside an implicit step sees one value per trial sub-step. Default: `0` (a
+    /// smooth system, nothing to locate).
+    fn switch_signature(&self, _t: f64, _q: &[f64; D]) -> u64 {
+        0
+    }
 }
 
 /// The inverse of a symmetric positive-definite `D × D` matrix by Cholesky factorisation

@@ -6,4 +6,5 @@ pub mod lyapunov;
 pub mod response;
 pub mod section;
 pub mod spectrum;
+pub mod stability;
 pub mod timeseries;

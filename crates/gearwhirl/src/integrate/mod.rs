@@ -9,6 +9,7 @@
 
 pub mod dopri;
 pub mod events;
+pub mod newmark;
 pub mod observers;
 pub mod rk4;
 

@@ -34,6 +34,7 @@
 
 pub mod duffing;
 pub mod henon;
+pub mod kahraman_singh;
 pub mod linear_oscillator;
 pub mod logistic;
 pub mod lorenz;
@@ -43,6 +44,7 @@ pub mod run;
 
 pub use duffing::Duffing;
 pub use henon::Henon;
+pub use kahraman_singh::KahramanSingh;
 pub use linear_oscillator::ForcedLinearOscillator;
 pub use logistic::Logistic;
 pub use lorenz::Lorenz;
