@@ -662,4 +662,108 @@ mod tests {
             }
         }
     }
+
+    /// The index of the largest change of peak-to-peak between neighbouring frequencies.
+    fn jump_index(points: &[FrequencyResponsePoint]) -> usize {
+        let mut best = (0, 0.0);
+        for i in 1..points.len() {
+            let d = (points[i].peak_to_peak - points[i - 1].peak_to_peak).abs();
+            if d > best.1 {
+                best = (i, d);
+            }
+        }
+        best.0
+    }
+
+    /// Oracle: the published softening jump with hysteresis at primary resonance once the
+    /// teeth separate (Kahraman & Singh 1990; reference-values §4), at light load ζ = 0.05,
+    /// F_m = 0.1, F_a = 0.04 (contact holds off resonance: F_a < F_a,crit for Ω < 0.775 and
+    /// Ω > 1.18), Ω from 0.5 to 1.1 in steps of 0.01, 100 steps per period, 150 transient and
+    /// 10 recorded periods per Ω.
+    ///
+    /// Asserted: (1) the up-sweep follows the exact linear branch (peak-to-peak 2A to 1 %,
+    /// sampling and O((ΩΔt)²) error) while F_a < 0.95 F_a,crit; (2) the up-sweep jumps up
+    /// below Ω = 1 (softening: the resonance bends to lower frequency) and the down-sweep
+    /// jumps down at a frequency lower by more than 0.1 (measured: 0.80 vs 0.53); (3) between
+    /// the two jumps the down-sweep is on a separated, large-amplitude branch (peak-to-peak
+    /// more than three times the up-sweep's, x_min < 1) while the up-sweep holds contact;
+    /// (4) outside the hysteresis loop the two sweeps agree to 1e-6 (one attractor, reached
+    /// from either side; the residual transient after 150 periods is below e^{−ζ·150T}).
+    #[test]
+    fn light_load_sweep_shows_softening_jump_and_hysteresis() {
+        let ks = oscillator(0.05, 0.1, 0.04, 1.0);
+        let omegas: Vec<f64> = (0..=60).map(|i| 0.5 + 0.01 * i as f64).collect();
+        let settings = FrequencyResponseSettings {
+            steps_per_period: 100,
+            transient_periods: 150,
+            recorded_periods: 10,
+            ..Default::default()
+        };
+        let up = frequency_response(&ks, &settings, &omegas, SweepDirection::Up).unwrap();
+        let down = frequency_response(&ks, &settings, &omegas, SweepDirection::Down).unwrap();
+        assert!(up
+            .iter()
+            .chain(&down)
+            .all(|p| p.status == NewmarkStatus::Ok));
+        for p in &up {
+            if ks.parameters().alternating_force < 0.95 * ks.critical_forcing(p.omega) {
+                let a = ks.linear_amplitude(p.omega);
+                assert!(
+                    (p.peak_to_peak - 2.0 * a).abs() < 0.01 * 2.0 * a,
+                    "Ω = {}",
+                    p.omega
+                );
+                assert_eq!(p.separation_fraction, 0.0);
+            }
+        }
+        let (i_up, i_down) = (jump_index(&up), jump_index(&down));
+        let (w_up, w_down) = (omegas[i_up], omegas[i_down]);
+        eprintln!("jump up at Ω = {w_up:.2}, jump down at Ω = {w_down:.2}");
+        assert!(
+            up[i_up].peak_to_peak > up[i_up - 1].peak_to_peak,
+            "up-sweep jumps up"
+        );
+        // Ascending index: the down-sweep falls from `i_down` to `i_down − 1`.
+        assert!(
+            down[i_down].peak_to_peak > down[i_down - 1].peak_to_peak,
+            "down-sweep jumps down"
+        );
+        assert!(
+            w_up < 1.0,
+            "softening: jump below the linear resonance, Ω = {w_up}"
+        );
+        assert!(w_up - w_down > 0.1, "hysteresis: {w_down} vs {w_up}");
+        for i in i_down..i_up - 1 {
+            assert!(
+                down[i].peak_to_peak > 3.0 * up[i].peak_to_peak,
+                "Ω = {}",
+                omegas[i]
+            );
+            assert!(down[i].x_min < 1.0 && down[i].separation_fraction > 0.0);
+            if ks.parameters().alternating_force < ks.critical_forcing(omegas[i]) {
+                assert!(up[i].x_min > 1.0, "Ω = {}", omegas[i]);
+            }
+        }
+        for i in (0..i_down - 1).chain(i_up + 1..omegas.len()) {
+            let (u, d) = (&up[i], &down[i]);
+            assert!(
+                (u.peak_to_peak - d.peak_to_peak).abs() < 1e-6,
+                "Ω = {}",
+                omegas[i]
+            );
+            assert!((u.rms - d.rms).abs() < 1e-6);
+        }
+    }
+
+    /// Unsorted or empty frequency lists are refused with the index named.
+    #[test]
+    fn frequency_response_rejects_bad_frequency_lists() {
+        let ks = oscillator(0.05, 0.1, 0.04, 1.0);
+        let st = FrequencyResponseSettings::default();
+        assert!(frequency_response(&ks, &st, &[], SweepDirection::Up).is_err());
+        let e = frequency_response(&ks, &st, &[0.5, 0.4], SweepDirection::Up).unwrap_err();
+        assert!(e.to_string().contains("omegas[1]"), "{e}");
+        let e = frequency_response(&ks, &st, &[-0.5], SweepDirection::Down).unwrap_err();
+        assert!(e.to_string().contains("omegas[0]"), "{e}");
+    }
 }
