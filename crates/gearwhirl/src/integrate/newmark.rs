@@ -53,7 +53,9 @@
 //! beyond that (chattering) the remainder is taken whole. Bisecting the implicit step rather
 //! than interpolating a switch function keeps the trait free of a const-generic switch count:
 //! a `u64` pattern is enough to say *whether* something switched, and bisection finds *when*.
-//! A located switch is reported to [`NewmarkObserver::switch_located`].
+//! A located switch is reported to [`NewmarkObserver::switch_located`]. A switch and its
+//! return within one step (the same pattern at both ends, a grazing contact) are not seen:
+//! the step must be short compared with a contact episode.
 //!
 //! The hot loop allocates nothing: states are `[f64; D]`, matrices `nalgebra::SMatrix`.
 
@@ -62,6 +64,12 @@ use crate::second_order::{Matrix, SecondOrderSystem};
 use crate::system::StateFault;
 use nalgebra::{SMatrix, SVector};
 use std::ops::ControlFlow;
+
+/// Relative difference below which a (sub-)step counts as a whole grid step, so that the
+/// fixed-point scheme reuses its stored chord matrix: grid steps `t₀ + (n+1)Δt − (t₀ + nΔt)`
+/// differ from Δt by a few ulps of `t`, i.e. ~1e-16·t/Δt; 1e-9 covers runs of 10⁶ steps,
+/// while a located switch shortens a step by far more.
+const GRID_STEP_MATCH: f64 = 1e-9;
 
 /// How the implicit equation of a step is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -501,7 +509,11 @@ impl<S: SecondOrderSystem<D>, const D: usize> Stepper<'_, S, D> {
         let shortened;
         let chord = match cfg.scheme {
             NewmarkScheme::FullNewton => None,
-            NewmarkScheme::FixedPoint if dt == cfg.step => self.chord_grid.as_ref(),
+            // A whole grid step (its length differs from `step` by rounding of the grid
+            // times): the stored chord matrix.
+            NewmarkScheme::FixedPoint if (dt - cfg.step).abs() <= GRID_STEP_MATCH * cfg.step => {
+                self.chord_grid.as_ref()
+            }
             NewmarkScheme::FixedPoint => {
                 shortened = self
                     .effective_stiffness(&c, &self.k0, &self.c0_damping)
