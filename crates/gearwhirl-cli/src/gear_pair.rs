@@ -17,8 +17,7 @@ use gearwhirl::model::backlash_gear_pair::equilibrium::{
 };
 use gearwhirl::model::backlash_gear_pair::{BacklashGearPair, DOF, TP, XG, XP, YG, YP};
 use gearwhirl_plot::{
-    spectrum_figure, time_series_figure, write_figure, Figure, Format, Marker, Panel, Series,
-    Style,
+    spectrum_figure, time_series_figure, write_figure, Figure, Format, Marker, Panel, Series, Style,
 };
 use serde_json::{json, Value};
 use std::path::PathBuf;
@@ -218,7 +217,11 @@ pub fn stability(args: &StudyArgs) -> Result<ExitCode, Failure> {
     if args.json {
         print_json(&v);
     } else {
-        match (w.whirl_onset_rpm, w.whirl_frequency_ratio, w.unstable_journal) {
+        match (
+            w.whirl_onset_rpm,
+            w.whirl_frequency_ratio,
+            w.unstable_journal,
+        ) {
             (Some(s), Some(r), Some(j)) => println!(
                 "whirl onset at {s:.1} rpm ({} N·m): the {} journal, whirl-frequency ratio {r:.3}",
                 w.torque_nm,
@@ -247,13 +250,18 @@ fn point_json(p: &ResponsePoint) -> Value {
     match &p.run {
         Ok(r) => {
             let s = &r.statistics;
-            v["status"] = json!(if r.status.is_ok() { "ok".to_string() } else { format!("{:?}", r.status) });
+            v["status"] = json!(if r.status.is_ok() {
+                "ok".to_string()
+            } else {
+                format!("{:?}", r.status)
+            });
             if r.status.is_ok() {
                 v["dte_pp_m"] = json!(s.dte_pp_m);
                 v["dte_rms_m"] = json!(s.dte_rms_m);
                 v["dte_mean_m"] = json!(s.dte_mean_m);
                 v["journal_pp_m"] = json!({"x_p": s.journal_pp_m[0], "y_p": s.journal_pp_m[1], "x_g": s.journal_pp_m[2], "y_g": s.journal_pp_m[3]});
-                v["max_eccentricity"] = json!({"pinion": s.max_eccentricity[0], "gear": s.max_eccentricity[1]});
+                v["max_eccentricity"] =
+                    json!({"pinion": s.max_eccentricity[0], "gear": s.max_eccentricity[1]});
                 v["drive_fraction"] = json!(s.drive_fraction);
                 v["separation_fraction"] = json!(s.separation_fraction);
                 v["back_contact_fraction"] = json!(s.back_contact_fraction);
@@ -499,8 +507,17 @@ fn write_simulation(
 ) -> Result<(), Failure> {
     let c = m.clearance();
     let header = [
-        "t_s", "x_p_m", "y_p_m", "theta_p_rad", "x_g_m", "y_g_m", "theta_g_rad", "dte_m",
-        "effective_backlash_m", "mesh_force_n", "contact_state",
+        "t_s",
+        "x_p_m",
+        "y_p_m",
+        "theta_p_rad",
+        "x_g_m",
+        "y_g_m",
+        "theta_g_rad",
+        "dte_m",
+        "effective_backlash_m",
+        "mesh_force_n",
+        "contact_state",
     ];
     let mut rows = Vec::with_capacity(r.series.len());
     let mut dte = Vec::with_capacity(r.series.len());
@@ -536,7 +553,10 @@ fn write_simulation(
     out.csv(&format!("{name}-series.csv"), &header, &rows)?;
     // Orbits in units of C inside the clearance circle.
     let orbit = |ix: usize, iy: usize| -> Vec<(f64, f64)> {
-        r.series.iter().map(|(_, x)| (x[ix] / c, x[iy] / c)).collect()
+        r.series
+            .iter()
+            .map(|(_, x)| (x[ix] / c, x[iy] / c))
+            .collect()
     };
     let section = |ix: usize, iy: usize| -> Vec<(f64, f64)> {
         r.section.iter().map(|x| (x[ix] / c, x[iy] / c)).collect()
@@ -600,8 +620,10 @@ fn write_simulation(
                 .collect();
             panels.push((format!("|{label}| / m"), pts));
         }
-        let refs: Vec<(&str, Vec<(f64, f64)>)> =
-            panels.iter().map(|(l, p)| (l.as_str(), p.clone())).collect();
+        let refs: Vec<(&str, Vec<(f64, f64)>)> = panels
+            .iter()
+            .map(|(l, p)| (l.as_str(), p.clone()))
+            .collect();
         let mut fig = spectrum_figure("frequency / Hz", &refs);
         let fp = m.pinion_speed_rad_s().abs() / std::f64::consts::TAU;
         let fg = m.gear_speed_rad_s().abs() / std::f64::consts::TAU;
@@ -653,7 +675,10 @@ fn simulation_json(m: &BacklashGearPair, r: &PointRun) -> Value {
     v
 }
 
-fn simulate_run(study: &GearPairStudy, series: bool) -> Result<(BacklashGearPair, PointRun), Failure> {
+fn simulate_run(
+    study: &GearPairStudy,
+    series: bool,
+) -> Result<(BacklashGearPair, PointRun), Failure> {
     let m = study.model()?;
     let mut settings: RunSettings = study.run_settings()?;
     if series {
@@ -705,6 +730,9 @@ pub fn simulate(args: &StudyArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// A curve of (x, y) points.
+type Locus = Vec<(f64, f64)>;
+
 fn equilibrium_grid(
     out: &mut OutDir,
     name: &str,
@@ -713,7 +741,7 @@ fn equilibrium_grid(
     torques: &[f64],
 ) -> Result<Value, Failure> {
     let mut rows = Vec::new();
-    let mut loci: Vec<(f64, Vec<(f64, f64)>, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
+    let mut loci: Vec<(f64, Locus, Locus, Locus)> = Vec::new();
     let mut points = Vec::new();
     for &t in torques {
         let mut s = study.clone();
@@ -761,9 +789,20 @@ fn equilibrium_grid(
     out.csv(
         &format!("{name}.csv"),
         &[
-            "speed_rpm", "input_torque_nm", "pinion_eccentricity", "pinion_attitude_deg",
-            "pinion_x_m", "pinion_y_m", "gear_eccentricity", "gear_attitude_deg", "gear_x_m",
-            "gear_y_m", "effective_backlash_m", "wedged", "iterations", "residual",
+            "speed_rpm",
+            "input_torque_nm",
+            "pinion_eccentricity",
+            "pinion_attitude_deg",
+            "pinion_x_m",
+            "pinion_y_m",
+            "gear_eccentricity",
+            "gear_attitude_deg",
+            "gear_x_m",
+            "gear_y_m",
+            "effective_backlash_m",
+            "wedged",
+            "iterations",
+            "residual",
         ],
         &rows,
     )?;
@@ -826,7 +865,12 @@ fn whirl_study(
         .collect();
     out.csv(
         &format!("{name}.csv"),
-        &["input_torque_nm", "whirl_onset_rpm", "whirl_frequency_ratio", "unstable_journal_gear"],
+        &[
+            "input_torque_nm",
+            "whirl_onset_rpm",
+            "whirl_frequency_ratio",
+            "unstable_journal_gear",
+        ],
         &rows,
     )?;
     let onset_pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
@@ -844,7 +888,12 @@ fn whirl_study(
     }
     out.csv(
         &format!("{name}-campbell.csv"),
-        &["speed_rpm", "real_part_per_s", "frequency_hz", "damping_ratio"],
+        &[
+            "speed_rpm",
+            "real_part_per_s",
+            "frequency_hz",
+            "damping_ratio",
+        ],
         &crows,
     )?;
     let half_p: Vec<(f64, f64)> = campbell_rpm.iter().map(|&s| (s, 0.5 * s / 60.0)).collect();
@@ -867,17 +916,31 @@ fn whirl_study(
                 .with_series(Series::line_and_points("", onset_pts).with_color(0)),
             Panel::new("eigenvalue real parts", "pinion speed / rpm", "Re λ / s⁻¹")
                 .with_series(Series::line("", zero).with_color(7))
-                .with_series(Series::points("", re_pts).with_color(0).with_marker(Marker::Dot)),
-            Panel::new("eigenvalue frequencies", "pinion speed / rpm", "Im λ / 2π / Hz")
-                .with_series(Series::points("eigenvalues", f_pts).with_color(0).with_marker(Marker::Dot))
-                .with_series(Series::line("½ pinion speed", half_p).with_color(1))
-                .with_series(Series::line("½ gear speed", half_g).with_color(2)),
+                .with_series(
+                    Series::points("", re_pts)
+                        .with_color(0)
+                        .with_marker(Marker::Dot),
+                ),
+            Panel::new(
+                "eigenvalue frequencies",
+                "pinion speed / rpm",
+                "Im λ / 2π / Hz",
+            )
+            .with_series(
+                Series::points("eigenvalues", f_pts)
+                    .with_color(0)
+                    .with_marker(Marker::Dot),
+            )
+            .with_series(Series::line("½ pinion speed", half_p).with_color(1))
+            .with_series(Series::line("½ gear speed", half_g).with_color(2)),
         ],
         columns: 3,
         ..Figure::default()
     };
     write_fig(out, name, &fig, study)?;
-    Ok(json!({"kind": "whirl-onset", "name": name, "onsets": onsets.iter().map(onset_json).collect::<Vec<_>>()}))
+    Ok(
+        json!({"kind": "whirl-onset", "name": name, "onsets": onsets.iter().map(onset_json).collect::<Vec<_>>()}),
+    )
 }
 
 fn wedging_study(
@@ -929,7 +992,14 @@ fn wedging_study(
                     let mut wedging_fraction = f64::NAN;
                     if dynamic {
                         let settings = study.run_settings()?;
-                        if let Ok(r) = run_point(&m, Start::State { q: e.q, v: [0.0; DOF] }, &settings) {
+                        if let Ok(r) = run_point(
+                            &m,
+                            Start::State {
+                                q: e.q,
+                                v: [0.0; DOF],
+                            },
+                            &settings,
+                        ) {
                             if r.status.is_ok() {
                                 wedging_fraction = r.statistics.wedging_fraction;
                             }
@@ -959,16 +1029,24 @@ fn wedging_study(
             }
         }
         let label = format!("{t} N·m");
-        panels_b = panels_b.with_series(Series::line_and_points(label.clone(), b).with_color(i % 6));
-        panels_d = panels_d.with_series(Series::line_and_points(label.clone(), relief).with_color(i % 6));
+        panels_b =
+            panels_b.with_series(Series::line_and_points(label.clone(), b).with_color(i % 6));
+        panels_d =
+            panels_d.with_series(Series::line_and_points(label.clone(), relief).with_color(i % 6));
         panels_w = panels_w.with_series(Series::line_and_points(label, wf).with_color(i % 6));
     }
-    panels_b = panels_b.with_series(Series::line("assembled b₀ (centred journals)", assembled).with_color(7));
+    panels_b = panels_b
+        .with_series(Series::line("assembled b₀ (centred journals)", assembled).with_color(7));
     out.csv(
         &format!("{name}.csv"),
         &[
-            "gear_bearing_shift_x_m", "input_torque_nm", "assembled_backlash_m",
-            "effective_backlash_m", "centre_distance_change_m", "wedged", "wedging_fraction",
+            "gear_bearing_shift_x_m",
+            "input_torque_nm",
+            "assembled_backlash_m",
+            "effective_backlash_m",
+            "centre_distance_change_m",
+            "wedged",
+            "wedging_fraction",
         ],
         &rows,
     )?;
@@ -1006,22 +1084,36 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, Failure> {
         let name = a.name().to_string();
         eprintln!("analysis `{name}` …");
         let v = match a {
-            GearPairAnalysis::EquilibriumGrid { speeds_rpm, torques_nm, .. } => {
+            GearPairAnalysis::EquilibriumGrid {
+                speeds_rpm,
+                torques_nm,
+                ..
+            } => {
                 let speeds = speeds_rpm.values("speeds_rpm")?;
                 equilibrium_grid(&mut out, &name, &study, &speeds, torques_nm)?
             }
-            GearPairAnalysis::WhirlOnset { torques_nm, campbell_rpm, .. } => {
+            GearPairAnalysis::WhirlOnset {
+                torques_nm,
+                campbell_rpm,
+                ..
+            } => {
                 let speeds = campbell_rpm.values("campbell_rpm")?;
                 whirl_study(&mut out, &name, &study, torques_nm, &speeds)?
             }
-            GearPairAnalysis::Response { param, range, both_directions, .. } => {
+            GearPairAnalysis::Response {
+                param,
+                range,
+                both_directions,
+                ..
+            } => {
                 let p = GearPairParameter::parse(param)?;
                 let values = range.values("range")?;
                 let base = study.model()?;
                 let settings = study.run_settings()?;
-                let points = frequency_response(&base, p, &values, &settings, *both_directions, &|pt| {
-                    eprintln!("  {:?} {} = {}", pt.direction, p.key(), pt.value);
-                });
+                let points =
+                    frequency_response(&base, p, &values, &settings, *both_directions, &|pt| {
+                        eprintln!("  {:?} {} = {}", pt.direction, p.key(), pt.value);
+                    });
                 write_response(&mut out, &name, &study, p, &points)?;
                 json!({"kind": "response", "name": name, "parameter": p.key(), "points": points.iter().map(point_json).collect::<Vec<_>>()})
             }
@@ -1033,7 +1125,12 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, Failure> {
                 v["name"] = json!(name);
                 v
             }
-            GearPairAnalysis::Wedging { shifts_m, torques_nm, dynamic, .. } => {
+            GearPairAnalysis::Wedging {
+                shifts_m,
+                torques_nm,
+                dynamic,
+                ..
+            } => {
                 let shifts = shifts_m.values("shifts_m")?;
                 wedging_study(&mut out, &name, &study, &shifts, torques_nm, *dynamic)?
             }
@@ -1042,7 +1139,11 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, Failure> {
     }
     let wall = clock.elapsed().as_secs_f64();
     out.manifest("run", &text, json!(results), wall)?;
-    eprintln!("wrote {} ({} files) in {wall:.1} s", dir.display(), out.files.len());
+    eprintln!(
+        "wrote {} ({} files) in {wall:.1} s",
+        dir.display(),
+        out.files.len()
+    );
     if args.json {
         print_json(&json!({"out": dir, "results": results, "wall_seconds": wall}));
     }

@@ -197,6 +197,39 @@ enum Command {
         #[arg(long)]
         preset: Option<String>,
     },
+    /// Quasistatic journal equilibrium of the gear pair (preset backlash-gear-pair): journal
+    /// eccentricities and attitude angles, effective backlash, wedging.
+    Equilibrium {
+        #[command(flatten)]
+        study: StudyArgs,
+    },
+    /// Linear stability and the oil-whirl onset of the gear pair (preset backlash-gear-pair),
+    /// searched upward from `stability.lower_rpm` to `stability.upper_rpm` (default 60 000).
+    Stability {
+        #[command(flatten)]
+        study: StudyArgs,
+    },
+    /// Frequency–amplitude curves: up- and down-sweeps with continuation (preset
+    /// backlash-gear-pair): DTE peak-to-peak and RMS, journal amplitudes, contact fractions.
+    Response {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// `pinion_speed_rpm` or `input_torque_nm`.
+        #[arg(long)]
+        param: String,
+        /// First value.
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Number of values.
+        #[arg(long)]
+        steps: usize,
+        /// Sweep up only (no down-sweep).
+        #[arg(long)]
+        one_way: bool,
+    },
 }
 
 /// A CLI failure: bad input (exit 2) or a failed computation (exit 1).

@@ -13,6 +13,7 @@ pub mod autodiff;
 pub mod config;
 pub mod error;
 pub mod family;
+pub mod gear_pair;
 pub mod integrate;
 pub mod io;
 pub mod model;

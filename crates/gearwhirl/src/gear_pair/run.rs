@@ -183,10 +183,10 @@ impl NewmarkObserver<DOF> for Stats<'_> {
             return ControlFlow::Continue(());
         }
         let k = n - self.first;
-        if self.keep_section && k % self.section_every == 0 {
+        if self.keep_section && k.is_multiple_of(self.section_every) {
             self.section.push(stack(q, v));
         }
-        if self.series_every > 0 && k % self.series_every == 0 {
+        if self.series_every > 0 && k.is_multiple_of(self.series_every) {
             self.series.push((t, stack(q, v)));
         }
         let m = self.model.mesh_state(t, q, v);
@@ -231,7 +231,8 @@ pub fn run_point(
     let dt = tm / settings.steps_per_mesh_period as f64;
     let periods = (settings.duration_s / tm).ceil().max(1.0) as u64;
     let steps = periods * settings.steps_per_mesh_period as u64;
-    let stat_periods = ((periods as f64 * settings.statistics_fraction).round() as u64).clamp(1, periods);
+    let stat_periods =
+        ((periods as f64 * settings.statistics_fraction).round() as u64).clamp(1, periods);
     let first = (periods - stat_periods) * settings.steps_per_mesh_period as u64;
     let (q0, v0) = match start {
         Start::Equilibrium => {
@@ -375,7 +376,11 @@ impl GearPairParameter {
     }
 
     /// The model with this parameter set to `value`.
-    pub fn apply(self, model: &BacklashGearPair, value: f64) -> Result<BacklashGearPair, InputError> {
+    pub fn apply(
+        self,
+        model: &BacklashGearPair,
+        value: f64,
+    ) -> Result<BacklashGearPair, InputError> {
         let mut op = *model.operating();
         match self {
             GearPairParameter::PinionSpeedRpm => op.pinion_speed_rpm = value,
@@ -417,7 +422,10 @@ pub fn frequency_response(
                 Ok((m, r))
             });
         let (speed_rpm, torque_nm) = match &run {
-            Ok((m, _)) => (m.operating().pinion_speed_rpm, m.operating().input_torque_nm),
+            Ok((m, _)) => (
+                m.operating().pinion_speed_rpm,
+                m.operating().input_torque_nm,
+            ),
             Err(_) => {
                 let op = base.operating();
                 match parameter {

@@ -66,6 +66,10 @@ pub struct RawNewmark {
     pub tolerance_rad: f64,
     /// Locate contact switches inside a step (bisection).
     pub locate_switches: bool,
+    /// Width of the final bracket of a located switch, as a fraction of the step.
+    pub switch_tolerance: f64,
+    /// Most halvings of a step whose implicit solve does not converge (cut-back).
+    pub max_cutbacks: u32,
 }
 
 impl Default for RawNewmark {
@@ -81,6 +85,8 @@ impl Default for RawNewmark {
             tolerance_m: 1e-11,
             tolerance_rad: 2e-10,
             locate_switches: true,
+            switch_tolerance: 1e-6,
+            max_cutbacks: 6,
         }
     }
 }
@@ -284,7 +290,11 @@ fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
 impl GearPairStudy {
     /// Parses and validates a study from TOML text, then applies `--set` overrides (only
     /// existing keys).
-    pub fn load(text: Option<&str>, source: &str, sets: &[(String, String)]) -> Result<Self, InputError> {
+    pub fn load(
+        text: Option<&str>,
+        source: &str,
+        sets: &[(String, String)],
+    ) -> Result<Self, InputError> {
         let study: GearPairStudy = match text {
             Some(t) => toml::from_str(t).map_err(|e| toml_error(source, e))?,
             None => GearPairStudy::default(),
@@ -316,9 +326,9 @@ impl GearPairStudy {
                     .get_mut(p)
                     .ok_or_else(|| InputError::invalid("--set", format!("no table `{p}`")))?;
             }
-            let table = t
-                .as_table_mut()
-                .ok_or_else(|| InputError::invalid("--set", format!("`{key}` is not in a table")))?;
+            let table = t.as_table_mut().ok_or_else(|| {
+                InputError::invalid("--set", format!("`{key}` is not in a table"))
+            })?;
             table.insert(last.to_string(), parse_set_value(text));
         }
         let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
@@ -344,7 +354,11 @@ impl GearPairStudy {
             ));
         }
         if s.grid_points < 2 {
-            return Err(InputError::range("stability.grid_points", s.grid_points, ">= 2"));
+            return Err(InputError::range(
+                "stability.grid_points",
+                s.grid_points,
+                ">= 2",
+            ));
         }
         require_positive("stability.tolerance_rpm", s.tolerance_rpm)?;
         let e = &self.equilibrium;
@@ -352,14 +366,21 @@ impl GearPairStudy {
             return Err(InputError::range("equilibrium.max_iterations", 0, ">= 1"));
         }
         require_positive("equilibrium.position_tolerance_c", e.position_tolerance_c)?;
-        require_positive("equilibrium.rotation_tolerance_rad", e.rotation_tolerance_rad)?;
+        require_positive(
+            "equilibrium.rotation_tolerance_rad",
+            e.rotation_tolerance_rad,
+        )?;
         require_positive("equilibrium.max_journal_step_c", e.max_journal_step_c)?;
         self.formats()?;
         for (i, a) in self.analysis.iter().enumerate() {
             let at = format!("analysis[{i}]");
             let torques = |t: &[f64]| -> Result<(), InputError> {
                 if t.is_empty() {
-                    return Err(InputError::range(format!("{at}.torques_nm"), "[]", "at least one torque"));
+                    return Err(InputError::range(
+                        format!("{at}.torques_nm"),
+                        "[]",
+                        "at least one torque",
+                    ));
                 }
                 for &v in t {
                     require_finite(&format!("{at}.torques_nm"), v)?;
@@ -367,11 +388,19 @@ impl GearPairStudy {
                 Ok(())
             };
             match a {
-                GearPairAnalysis::EquilibriumGrid { speeds_rpm, torques_nm, .. } => {
+                GearPairAnalysis::EquilibriumGrid {
+                    speeds_rpm,
+                    torques_nm,
+                    ..
+                } => {
                     speeds_rpm.values(&format!("{at}.speeds_rpm"))?;
                     torques(torques_nm)?;
                 }
-                GearPairAnalysis::WhirlOnset { torques_nm, campbell_rpm, .. } => {
+                GearPairAnalysis::WhirlOnset {
+                    torques_nm,
+                    campbell_rpm,
+                    ..
+                } => {
                     torques(torques_nm)?;
                     campbell_rpm.values(&format!("{at}.campbell_rpm"))?;
                 }
@@ -380,7 +409,11 @@ impl GearPairStudy {
                     range.values(&format!("{at}.range"))?;
                 }
                 GearPairAnalysis::Simulate { .. } => {}
-                GearPairAnalysis::Wedging { shifts_m, torques_nm, .. } => {
+                GearPairAnalysis::Wedging {
+                    shifts_m,
+                    torques_nm,
+                    ..
+                } => {
                     shifts_m.values(&format!("{at}.shifts_m"))?;
                     torques(torques_nm)?;
                 }
@@ -402,7 +435,10 @@ impl GearPairStudy {
         if n.max_iterations == 0 {
             return Err(InputError::range("newmark.max_iterations", 0, ">= 1"));
         }
-        let mut cfg = NewmarkConfig::average_acceleration(1.0, newmark_tolerances(n.tolerance_m, n.tolerance_rad));
+        let mut cfg = NewmarkConfig::average_acceleration(
+            1.0,
+            newmark_tolerances(n.tolerance_m, n.tolerance_rad),
+        );
         cfg.beta = n.beta;
         cfg.gamma = n.gamma;
         cfg.max_iterations = n.max_iterations;
@@ -412,6 +448,8 @@ impl GearPairStudy {
         };
         cfg.predictor = Predictor::ConstantAcceleration;
         cfg.locate_switches = n.locate_switches;
+        cfg.switch_tolerance = n.switch_tolerance;
+        cfg.max_cutbacks = n.max_cutbacks;
         Ok(RunSettings {
             steps_per_mesh_period: n.steps_per_mesh_period,
             duration_s: n.duration_s,

@@ -98,10 +98,7 @@ pub fn state_matrix(model: &BacklashGearPair, eq: &Quasistatic) -> DMatrix<f64> 
 
 /// Eigenvalues of the linearisation at `eq`, rigid torsional pair dropped when there is no
 /// torsional support.
-pub fn linearise(
-    model: &BacklashGearPair,
-    eq: &Quasistatic,
-) -> Result<Linearised, StabilityError> {
+pub fn linearise(model: &BacklashGearPair, eq: &Quasistatic) -> Result<Linearised, StabilityError> {
     let speed_rpm = model.operating().pinion_speed_rpm;
     let a = state_matrix(model, eq);
     if !a.iter().all(|v| v.is_finite()) {
@@ -196,10 +193,12 @@ fn leading_at(
 ) -> Result<(f64, Eigen, [f64; DOF]), StabilityError> {
     let mut op = *base.operating();
     op.pinion_speed_rpm = speed_rpm;
-    let m = base.with_operating(op).map_err(|e| StabilityError::Equilibrium {
-        speed_rpm,
-        source: EquilibriumError::Input(e),
-    })?;
+    let m = base
+        .with_operating(op)
+        .map_err(|e| StabilityError::Equilibrium {
+            speed_rpm,
+            source: EquilibriumError::Input(e),
+        })?;
     let eq = quasistatic_equilibrium(&m, guess, eq_settings)
         .map_err(|source| StabilityError::Equilibrium { speed_rpm, source })?;
     let lin = linearise(&m, &eq)?;
@@ -292,12 +291,18 @@ pub fn campbell(
         .map(|&s| {
             let mut op = *base.operating();
             op.pinion_speed_rpm = s;
-            let m = base.with_operating(op).map_err(|e| StabilityError::Equilibrium {
-                speed_rpm: s,
-                source: EquilibriumError::Input(e),
+            let m = base
+                .with_operating(op)
+                .map_err(|e| StabilityError::Equilibrium {
+                    speed_rpm: s,
+                    source: EquilibriumError::Input(e),
+                })?;
+            let eq = quasistatic_equilibrium(&m, guess, eq_settings).map_err(|source| {
+                StabilityError::Equilibrium {
+                    speed_rpm: s,
+                    source,
+                }
             })?;
-            let eq = quasistatic_equilibrium(&m, guess, eq_settings)
-                .map_err(|source| StabilityError::Equilibrium { speed_rpm: s, source })?;
             guess = Some(eq.q);
             linearise(&m, &eq)
         })

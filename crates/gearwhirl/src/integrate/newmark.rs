@@ -116,6 +116,12 @@ pub struct NewmarkConfig<const D: usize> {
     pub switch_tolerance: f64,
     /// Most switches located inside one step (≥ 1); further ones are not split.
     pub max_switches_per_step: u32,
+    /// When an implicit solve does not converge, retry its interval as 2, 4, … 2^k equal
+    /// sub-steps, up to `2^max_cutbacks` (0: never). Near a contact switch Newton can cycle
+    /// between the two sides of the switching surface; a shorter step makes `c0 M` dominate
+    /// the contact stiffness and the iteration contract. Cut-backs are counted in
+    /// [`NewmarkReport::cutbacks`].
+    pub max_cutbacks: u32,
 }
 
 impl<const D: usize> NewmarkConfig<D> {
@@ -134,6 +140,7 @@ impl<const D: usize> NewmarkConfig<D> {
             locate_switches: true,
             switch_tolerance: 1e-9,
             max_switches_per_step: 8,
+            max_cutbacks: 6,
         }
     }
 
@@ -318,6 +325,9 @@ pub struct NewmarkReport<const D: usize> {
     pub max_iterations_per_step: u32,
     /// Switches located (and split at) inside steps.
     pub switches_located: u64,
+    /// Intervals re-solved as shorter sub-steps after a failed implicit solve
+    /// ([`NewmarkConfig::max_cutbacks`]).
+    pub cutbacks: u64,
 }
 
 /// A watcher called by [`newmark_run`] with the initial state (`n = 0`) and after every grid
@@ -694,6 +704,7 @@ where
         newton_iterations: 0,
         max_iterations_per_step: 0,
         switches_located: 0,
+        cutbacks: 0,
     };
     if !state.a.iter().all(|x| x.is_finite()) {
         report.status = NewmarkStatus::NonFinite { t: t0 };
@@ -754,7 +765,7 @@ where
     let cfg = stepper.config;
     let system = stepper.system;
     let bracket = cfg.switch_tolerance * cfg.step;
-    let solve = |from: &NewmarkState<D>, dt: f64, report: &mut NewmarkReport<D>| {
+    let solve_once = |from: &NewmarkState<D>, dt: f64, report: &mut NewmarkReport<D>| {
         let out = stepper.solve(from, dt);
         let iterations = match &out {
             Ok(s) => s.iterations,
@@ -774,6 +785,45 @@ where
             },
             SolveFailure::NonFinite => NewmarkStatus::NonFinite { t: from.t + dt },
         })
+    };
+    // A failed solve is retried as 2, 4, … equal sub-steps (cut-back).
+    let solve = |from: &NewmarkState<D>,
+                 dt: f64,
+                 report: &mut NewmarkReport<D>|
+     -> Result<NewmarkState<D>, NewmarkStatus> {
+        let mut last = match solve_once(from, dt, report) {
+            Ok(s) => return Ok(s),
+            Err(e @ NewmarkStatus::NotConverged { .. }) => e,
+            Err(e) => return Err(e),
+        };
+        for k in 1..=cfg.max_cutbacks.min(20) {
+            report.cutbacks += 1;
+            let pieces = 1u64 << k;
+            let h = dt / pieces as f64;
+            let mut s = *from;
+            let mut failed = false;
+            for i in 0..pieces {
+                let piece = if i + 1 == pieces {
+                    from.t + dt - s.t
+                } else {
+                    h
+                };
+                match solve_once(&s, piece, report) {
+                    Ok(next) => s = next,
+                    Err(e @ NewmarkStatus::NotConverged { .. }) => {
+                        last = e;
+                        failed = true;
+                        break;
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            if !failed {
+                s.t = from.t + dt;
+                return Ok(s);
+            }
+        }
+        Err(last)
     };
     let mut current = *start;
     let mut located = 0;

@@ -530,4 +530,12 @@ impl SecondOrderSystem<DOF> for BacklashGearPair {
         }
         Ok(())
     }
+
+    /// The tooth-contact switches as bits: 1 = drive flanks in contact (h_d), 2 = back flanks
+    /// in contact (h_b). They depend on the positions and on the transmission error e(t) only,
+    /// so Newmark can locate a contact change inside a step by bisection.
+    fn switch_signature(&self, t: f64, q: &[f64; DOF]) -> u64 {
+        let m = self.mesh_state(t, q, &[0.0; DOF]);
+        u64::from(m.drive_contact) | (u64::from(m.back_contact) << 1)
+    }
 }
