@@ -6,6 +6,7 @@
 mod commands;
 mod figures;
 mod gear_pair;
+mod kahraman_singh;
 mod output;
 mod progress;
 mod reference;
@@ -294,6 +295,21 @@ fn main() -> ExitCode {
         Command::Run { study, .. } if gear_pair::selected(&study) => gear_pair::run(&study),
         Command::Keys { preset } if preset.as_deref() == Some(gear_pair_preset()) => {
             gear_pair::keys()
+        }
+        Command::Keys { preset }
+            if preset.as_deref() == Some(gearwhirl::reference::kahraman_singh_study::PRESET) =>
+        {
+            kahraman_singh::keys()
+        }
+        Command::Response {
+            study,
+            param,
+            from,
+            to,
+            steps,
+            one_way,
+        } if kahraman_singh::selected(&study) => {
+            kahraman_singh::response(&study, &param, from, to, steps, one_way)
         }
         Command::Equilibrium { study } => {
             gear_pair_only(&study, "equilibrium").and_then(|s| gear_pair::equilibrium(&s))

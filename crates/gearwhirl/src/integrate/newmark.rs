@@ -1111,6 +1111,7 @@ mod tests {
     fn too_few_iterations_report_not_converged() {
         let mut cfg = NewmarkConfig::average_acceleration(0.05, [1e-12]);
         cfg.max_iterations = 1;
+        cfg.max_cutbacks = 0;
         let r = newmark_run(&DUFFING, 0.0, [0.5], [0.0], &cfg, 10, &mut ()).unwrap();
         match r.status {
             NewmarkStatus::NotConverged {
@@ -1126,6 +1127,37 @@ mod tests {
         }
         assert_eq!(r.steps, 0);
         assert_eq!(r.q, [0.5]);
+    }
+
+    /// Oracle: a step whose solve cannot converge in the allowed iterations is re-solved as
+    /// shorter sub-steps (cut-back) and the run goes on; the result is a Newmark solution of the
+    /// same problem, so it agrees with the fully converged run on the same grid to within the
+    /// scheme's own discretisation error (bounded here by the difference between the runs at Δt
+    /// and Δt/2, measured in the test).
+    #[test]
+    fn cut_back_recovers_a_step_that_does_not_converge() {
+        let mut cfg = NewmarkConfig::average_acceleration(0.05, [1e-8]);
+        cfg.max_iterations = 1;
+        let cut = newmark_run(&DUFFING, 0.0, [0.5], [0.0], &cfg, 40, &mut ()).unwrap();
+        assert!(cut.status.is_ok(), "{:?}", cut.status);
+        assert!(cut.cutbacks > 0, "the test must exercise cut-backs");
+        let mut full = cfg;
+        full.max_iterations = 50;
+        let reference = newmark_run(&DUFFING, 0.0, [0.5], [0.0], &full, 40, &mut ()).unwrap();
+        assert_eq!(reference.cutbacks, 0);
+        let mut half = full;
+        half.step = 0.025;
+        let finer = newmark_run(&DUFFING, 0.0, [0.5], [0.0], &half, 80, &mut ()).unwrap();
+        let discretisation = (reference.q[0] - finer.q[0]).abs();
+        let difference = (cut.q[0] - reference.q[0]).abs();
+        eprintln!(
+            "cut-backs {}: |cut − reference| {difference:e}, |Δt − Δt/2| {discretisation:e}",
+            cut.cutbacks
+        );
+        assert!(
+            difference <= 2.0 * discretisation,
+            "{difference:e} vs {discretisation:e}"
+        );
     }
 
     /// Oracle: inside the dead zone with ζ = 0 and no forcing, the motion is free flight

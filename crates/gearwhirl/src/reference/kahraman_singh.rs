@@ -37,8 +37,11 @@ pub const DRIVE_CONTACT: u64 = 1;
 /// [`SecondOrderSystem::switch_signature`] in back-flank contact, `x < −1`.
 pub const BACK_CONTACT: u64 = 2;
 
-/// The dimensionless parameters of the oscillator.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The dimensionless parameters of the oscillator (the `[parameters]` table of a
+/// `kahraman-singh` study; defaults: the light-load case ζ = 0.05, F_m = 0.1, F_a = 0.04, Ω = 1,
+/// whose frequency sweep shows the softening jump).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct KahramanSinghParameters {
     /// Damping ratio ζ (≥ 0).
     pub damping_ratio: f64,
@@ -48,6 +51,17 @@ pub struct KahramanSinghParameters {
     pub alternating_force: f64,
     /// Forcing frequency Ω (> 0), relative to the mesh natural frequency.
     pub forcing_frequency: f64,
+}
+
+impl Default for KahramanSinghParameters {
+    fn default() -> Self {
+        KahramanSinghParameters {
+            damping_ratio: 0.05,
+            mean_force: 0.1,
+            alternating_force: 0.04,
+            forcing_frequency: 1.0,
+        }
+    }
 }
 
 /// The dead-zone gear oscillator with validated parameters; the type is the system.
@@ -219,8 +233,9 @@ pub enum SweepDirection {
     Down,
 }
 
-/// Settings of [`frequency_response`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Settings of [`frequency_response`] (the `[response]` table of a `kahraman-singh` study).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FrequencyResponseSettings {
     /// Newmark steps per forcing period (≥ 8).
     pub steps_per_period: u32,
@@ -234,6 +249,7 @@ pub struct FrequencyResponseSettings {
     pub locate_switches: bool,
     /// `[x, x′]` at the first Ω of the sweep; `None`: the static equilibrium
     /// `[1 + F_m, 0]` (or `[0, 0]` when `F_m ≤ 0`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_state: Option<[f64; 2]>,
 }
 

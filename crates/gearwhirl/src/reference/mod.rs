@@ -35,6 +35,7 @@
 pub mod duffing;
 pub mod henon;
 pub mod kahraman_singh;
+pub mod kahraman_singh_study;
 pub mod linear_oscillator;
 pub mod logistic;
 pub mod lorenz;
