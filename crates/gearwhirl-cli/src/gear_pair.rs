@@ -880,8 +880,12 @@ fn whirl_study(
     let (mut re_pts, mut f_pts) = (Vec::new(), Vec::new());
     let mut crows = Vec::new();
     for l in lin.iter().flatten() {
-        for e in &l.eigenvalues {
-            re_pts.push((l.speed_rpm, e.re));
+        for (i, e) in l.eigenvalues.iter().enumerate() {
+            // The real-part panel shows the three leading pairs: the overdamped film modes
+            // (Re λ of order −10⁵ s⁻¹) would squash the crossing into the zero line.
+            if i < 3 {
+                re_pts.push((l.speed_rpm, e.re));
+            }
             f_pts.push((l.speed_rpm, e.frequency_hz));
             crows.push(vec![l.speed_rpm, e.re, e.frequency_hz, e.damping_ratio]);
         }
@@ -914,13 +918,17 @@ fn whirl_study(
         panels: vec![
             Panel::new("whirl onset", "input torque / N·m", "onset speed / rpm")
                 .with_series(Series::line_and_points("", onset_pts).with_color(0)),
-            Panel::new("eigenvalue real parts", "pinion speed / rpm", "Re λ / s⁻¹")
-                .with_series(Series::line("", zero).with_color(7))
-                .with_series(
-                    Series::points("", re_pts)
-                        .with_color(0)
-                        .with_marker(Marker::Dot),
-                ),
+            Panel::new(
+                "leading eigenvalue real parts",
+                "pinion speed / rpm",
+                "Re λ / s⁻¹",
+            )
+            .with_series(Series::line("", zero).with_color(7))
+            .with_series(
+                Series::points("", re_pts)
+                    .with_color(0)
+                    .with_marker(Marker::Dot),
+            ),
             Panel::new(
                 "eigenvalue frequencies",
                 "pinion speed / rpm",

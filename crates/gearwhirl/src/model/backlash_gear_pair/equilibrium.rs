@@ -199,6 +199,31 @@ fn project(q: &mut [f64; DOF], ix: usize, iy: usize, c: f64, limit: f64) {
     }
 }
 
+/// With no torsional support the torsion row has no stiffness while the teeth float in the
+/// backlash (a continuation guess taken from a neighbouring point, wedged or with other journal
+/// positions, can land there). Then the pinion wind-up θ_p is re-seated so that the loaded
+/// flank carries the static mesh force at the mean stiffness, `δ = F_st/k̄` (drive flank for
+/// F_st > 0, back flank δ_b + b′ for F_st < 0), with the journals where they are: both
+/// deflections have ∂δ/∂θ_p = r_p^b.
+fn reseat_loaded_flank(
+    model: &BacklashGearPair,
+    inputs: &super::GearPairInputs,
+    q: &mut [f64; DOF],
+) {
+    let m = model.mesh_state_with(inputs, q, &[0.0; DOF]);
+    if m.state != ContactState::Separated {
+        return;
+    }
+    let fst = model.static_mesh_force();
+    let target = fst / model.stiffness_wave().mean;
+    let current = if fst >= 0.0 {
+        m.drive_deflection_m
+    } else {
+        m.back_deflection_m + model.parameters().backlash_m
+    };
+    q[TP] += (target - current) / model.geometry().pinion_base_radius;
+}
+
 /// Newton solve of the quasistatic equilibrium of `model` from `guess` (default
 /// [`first_guess`]).
 pub fn quasistatic_equilibrium(
@@ -228,6 +253,9 @@ pub fn quasistatic_equilibrium(
     let mut last_step = f64::INFINITY;
     let residual = |f: &[f64; DOF]| f.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     for iteration in 1..=settings.max_iterations {
+        if !full {
+            reseat_loaded_flank(model, &inputs, &mut q);
+        }
         model.tangent_with(settings.time_s, &inputs, &q, &v, &mut f, &mut k, &mut cm);
         let a = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| {
             if !full && (i == TG || j == TG) {
@@ -591,8 +619,10 @@ mod tests {
         assert!(loaded.q[TG] != 0.0);
     }
 
-    /// Errors name the quantity: a guess with the teeth separated and no torsional support
-    /// gives `SingularTorsion` (the torsion rows of K_T vanish); too few iterations give
+    /// A guess with the teeth separated and no torsional support (the torsion rows of K_T
+    /// vanish there) is re-seated onto the loaded flank and converges to the equilibrium found
+    /// from the default guess (oracle: that solution, tolerance 1e-9 C and 1e-10 relative on
+    /// θ_p). Errors name the quantity: too few iterations give
     /// `NotConverged` with the iteration count and a positive residual; an invalid operating
     /// point in a sweep becomes that point's `Input` error naming the field, and the sweep
     /// goes on.
@@ -602,14 +632,14 @@ mod tests {
         let m = at(&p, 10_000.0, 10.0);
         let mut guess = [0.0; DOF];
         guess[TP] = -20e-6 / m.geometry().pinion_base_radius;
-        let e = quasistatic_equilibrium(&m, Some(guess), &EquilibriumSettings::default());
-        assert!(
-            matches!(
-                e,
-                Err(EquilibriumError::SingularTorsion { iteration: 1, .. })
-            ),
-            "{e:?}"
-        );
+        let reseated =
+            quasistatic_equilibrium(&m, Some(guess), &EquilibriumSettings::default()).unwrap();
+        let reference = quasistatic_equilibrium(&m, None, &EquilibriumSettings::default()).unwrap();
+        let c = m.clearance();
+        for i in [XP, YP, XG, YG] {
+            assert!((reseated.q[i] - reference.q[i]).abs() < 1e-9 * c, "q[{i}]");
+        }
+        assert!((reseated.q[TP] - reference.q[TP]).abs() < 1e-10 * reference.q[TP].abs());
         let few = EquilibriumSettings {
             max_iterations: 2,
             ..EquilibriumSettings::default()
