@@ -568,7 +568,7 @@ fn write_simulation(
             .with_series(
                 Series::points("once per mesh period", section(ix, iy))
                     .with_color(3)
-                    .with_marker(Marker::Dot),
+                    .with_marker(Marker::Square(2)),
             );
         p.equal_aspect = true;
         p.x_range = Some((-1.05, 1.05));
@@ -650,7 +650,19 @@ fn write_simulation(
         fig.title = Some(format!(
             "Amplitude spectra (Hann): mesh f_m = {fm:.0} Hz, pinion f_p = {fp:.1} Hz, gear f_g = {fg:.1} Hz"
         ));
+        // Two views: up to 2.5 f_m (mesh and harmonics), and up to 2.5 f_p (rotation and whirl).
+        let mut low = fig.clone();
+        for p in &mut fig.panels {
+            p.x_range = Some((0.0, 2.5 * fm));
+        }
         write_fig(out, &format!("{name}-spectrum"), &fig, study)?;
+        for p in &mut low.panels {
+            p.x_range = Some((0.0, 2.5 * fp));
+        }
+        low.title = Some(format!(
+            "Low-frequency spectra: rotation f_p = {fp:.1} Hz, f_g = {fg:.1} Hz and half-speed whirl marks"
+        ));
+        write_fig(out, &format!("{name}-spectrum-low"), &low, study)?;
     }
     Ok(())
 }
