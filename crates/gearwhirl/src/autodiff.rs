@@ -109,6 +109,16 @@ pub trait Scalar:
     fn exp(self) -> Self;
     /// Square root.
     fn sqrt(self) -> Self;
+    /// Arctangent.
+    fn atan(self) -> Self;
+    /// Four-quadrant arctangent of `self / x` (`self` is y).
+    fn atan2(self, x: Self) -> Self;
+    /// Absolute value (derivative sign(v); 0 at v = 0).
+    fn abs(self) -> Self;
+    /// `self^p` for a real constant exponent.
+    fn powf(self, p: f64) -> Self;
+    /// The value (the real part of a dual number), for branches.
+    fn value(self) -> f64;
 }
 
 impl Scalar for f64 {
@@ -126,6 +136,21 @@ impl Scalar for f64 {
     }
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    fn atan(self) -> Self {
+        f64::atan(self)
+    }
+    fn atan2(self, x: Self) -> Self {
+        f64::atan2(self, x)
+    }
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    fn powf(self, p: f64) -> Self {
+        f64::powf(self, p)
+    }
+    fn value(self) -> f64 {
+        self
     }
 }
 
@@ -146,6 +171,37 @@ impl<const N: usize> Scalar for Dual<N> {
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.map(r, 0.5 / r)
+    }
+    fn atan(self) -> Self {
+        self.map(self.v.atan(), 1.0 / (1.0 + self.v * self.v))
+    }
+    fn atan2(self, x: Self) -> Self {
+        // d atan2(y, x) = (x dy − y dx) / (x² + y²).
+        let r2 = x.v * x.v + self.v * self.v;
+        let mut d = [0.0; N];
+        for k in 0..N {
+            d[k] = (x.v * self.d[k] - self.v * x.d[k]) / r2;
+        }
+        Dual {
+            v: self.v.atan2(x.v),
+            d,
+        }
+    }
+    fn abs(self) -> Self {
+        let s = if self.v > 0.0 {
+            1.0
+        } else if self.v < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.map(self.v.abs(), s)
+    }
+    fn powf(self, p: f64) -> Self {
+        self.map(self.v.powf(p), p * self.v.powf(p - 1.0))
+    }
+    fn value(self) -> f64 {
+        self.v
     }
 }
 
@@ -301,5 +357,28 @@ mod tests {
             - (v.cos() * v.exp() + v.sin() * v.exp())
             - v.sin();
         assert!((f.d[0] - df).abs() < 1e-14, "{} vs {df}", f.d[0]);
+    }
+
+    /// Oracle: the derivatives of atan, atan2, abs and powf against central differences of the
+    /// f64 functions (step 1e-6, tolerance 1e-8), at points in all four quadrants for atan2.
+    #[test]
+    fn new_elementary_functions_differentiate_correctly() {
+        let fd = |f: &dyn Fn(f64) -> f64, x: f64| (f(x + 1e-6) - f(x - 1e-6)) / 2e-6;
+        for &x in &[-2.0, -0.3, 0.4, 1.7] {
+            let d = Dual::<1>::variable(x, 0);
+            assert!((d.atan().d[0] - fd(&f64::atan, x)).abs() < 1e-8);
+            assert!((d.abs().d[0] - fd(&f64::abs, x)).abs() < 1e-8);
+            if x > 0.0 {
+                assert!((d.powf(2.5).d[0] - fd(&|v: f64| v.powf(2.5), x)).abs() < 1e-7);
+            }
+            for &y in &[-1.3, 0.8] {
+                let dy = Dual::<2>::variable(y, 0);
+                let dx = Dual::<2>::variable(x, 1);
+                let a = dy.atan2(dx);
+                assert!((a.v - y.atan2(x)).abs() < 1e-15);
+                assert!((a.d[0] - fd(&|v: f64| v.atan2(x), y)).abs() < 1e-8);
+                assert!((a.d[1] - fd(&|v: f64| y.atan2(v), x)).abs() < 1e-8);
+            }
+        }
     }
 }

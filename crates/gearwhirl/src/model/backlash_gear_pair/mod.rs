@@ -71,7 +71,6 @@ pub fn state_names() -> &'static [&'static str; STATES] {
 pub const FILM_RUPTURE_ECCENTRICITY: f64 = 0.99;
 
 /// Relative central-difference step of the bearing tangent in positions (spec §4.2: 10⁻⁶C).
-const BEARING_POSITION_STEP: f64 = 1e-6;
 
 /// Explicit-time inputs at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -336,8 +335,10 @@ impl BacklashGearPair {
         self.bearing_scale
     }
 
-    /// Adds the bearing tangent (central differences, spec §4.2 steps) of one journal at
-    /// translation indices `(ix, iy)` to `k`, `c`.
+    /// Adds the bearing tangent of one journal at translation indices `(ix, iy)` to `k`, `c`:
+    /// exact, by forward-mode dual numbers over the Capone closed form
+    /// ([`crate::model::bearing::short::capone_force_signed_generic`], seeds x̄, ȳ, ẋ/C, ẏ/C),
+    /// one evaluation instead of the eight of central differences (spec §4.2 allows either).
     fn add_bearing_tangent(
         &self,
         ix: usize,
@@ -348,26 +349,30 @@ impl BacklashGearPair {
         k: &mut Matrix,
         c: &mut Matrix,
     ) {
-        let hq = BEARING_POSITION_STEP * self.clearance;
-        let hv = BEARING_POSITION_STEP * self.clearance * omega.abs().max(1.0);
-        let base = [q[ix], q[iy], v[ix], v[iy]];
-        for (col, idx) in [(0usize, ix), (1, iy)] {
-            let mut p = base;
-            let mut m = base;
-            p[col] += hq;
-            m[col] -= hq;
-            let fp = self.journal_force(p[0], p[1], p[2], p[3], omega);
-            let fm = self.journal_force(m[0], m[1], m[2], m[3], omega);
-            k[ix][idx] -= (fp[0] - fm[0]) / (2.0 * hq);
-            k[iy][idx] -= (fp[1] - fm[1]) / (2.0 * hq);
-            let mut p = base;
-            let mut m = base;
-            p[col + 2] += hv;
-            m[col + 2] -= hv;
-            let fp = self.journal_force(p[0], p[1], p[2], p[3], omega);
-            let fm = self.journal_force(m[0], m[1], m[2], m[3], omega);
-            c[ix][idx] -= (fp[0] - fm[0]) / (2.0 * hv);
-            c[iy][idx] -= (fp[1] - fm[1]) / (2.0 * hv);
+        use crate::autodiff::Dual;
+        let ic = 1.0 / self.clearance;
+        let mut xb = q[ix] * ic;
+        let (yb, xdb, ydb) = (q[iy] * ic, v[ix] * ic, v[iy] * ic);
+        // At the film-action zero (X = ωx̄ − 2ȳ′ = 0 = Y = ωȳ + 2x̄′, e.g. a centred journal at
+        // rest) the closed form is 0/0 although the force is differentiable there (Ocvirk: F_t ≈
+        // πε to first order); the derivative is taken 1e-9 C away, an O(1e-9) relative error.
+        if omega * xb - 2.0 * ydb == 0.0 && omega * yb + 2.0 * xdb == 0.0 {
+            xb += 1e-9;
+        }
+        let f = crate::model::bearing::short::capone_force_signed_generic(
+            Dual::<4>::variable(xb, 0),
+            Dual::<4>::variable(yb, 1),
+            Dual::<4>::variable(xdb, 2),
+            Dual::<4>::variable(ydb, 3),
+            Dual::<4>::constant(omega),
+        );
+        // F = scale·f(q/C, v/C): ∂F/∂q = scale/C · ∂f/∂q̄.
+        let s = self.bearing_scale * ic;
+        for (row, i) in [(0usize, ix), (1, iy)] {
+            k[i][ix] -= s * f[row].d[0];
+            k[i][iy] -= s * f[row].d[1];
+            c[i][ix] -= s * f[row].d[2];
+            c[i][iy] -= s * f[row].d[3];
         }
     }
 

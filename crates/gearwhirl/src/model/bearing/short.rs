@@ -79,6 +79,40 @@ fn capone_kernel(x: f64, y: f64, qx: f64, qy: f64) -> [f64; 2] {
     ]
 }
 
+/// [`capone_kernel`] for any [`Scalar`](crate::autodiff::Scalar): the same operations in the same
+/// order, so the `f64` instance equals [`capone_force_signed`] bit for bit (tested), and a dual
+/// number instance gives the exact Jacobian of the force with respect to positions, velocities
+/// and speed (no step size). The branch at ρ = 0 is taken on the value.
+#[inline]
+pub fn capone_force_signed_generic<T: crate::autodiff::Scalar>(
+    x: T,
+    y: T,
+    xd: T,
+    yd: T,
+    omega: T,
+) -> [T; 2] {
+    let two = T::c(2.0);
+    let qx = omega * x - two * yd;
+    let qy = omega * y + two * xd;
+    let rho2 = qx * qx + qy * qy;
+    if rho2.value() == 0.0 {
+        return [T::c(0.0), T::c(0.0)];
+    }
+    let r2 = T::c(1.0) - x * x - y * y;
+    let rn = rho2.sqrt();
+    let sr = r2.sqrt();
+    let w = x * qy - y * qx;
+    let u = -(x * qx + y * qy);
+    let ir2 = T::c(1.0) / r2;
+    let gq = two / sr * (T::c(FRAC_PI_2) + (w / (rn * sr)).atan());
+    let a = T::c(3.0) * (two * rn + w * gq) * ir2;
+    let b = two * u * rn / (rho2 - u * u);
+    [
+        -(x * a + qy * gq + qx * b) * ir2,
+        -(y * a - qx * gq + qy * b) * ir2,
+    ]
+}
+
 /// Capone/Adiletta short-bearing force with unit positive spin, cavitated film (p ≥ 0).
 ///
 /// `(x, y)`: journal − bearing centre in units of C (ε = |(x, y)| < 1); `(xd, yd)`: its
@@ -729,5 +763,52 @@ mod tests {
         }
         assert!(capone_force(f64::NAN, 0.0, 0.0, 0.0)[0].is_nan());
         assert!(capone_force(0.1, 0.0, f64::NAN, 0.0)[1].is_nan());
+    }
+
+    /// Oracle: the `f64` instance of the generic kernel is the same arithmetic as
+    /// [`capone_force_signed`] (equality bit for bit), and its dual-number instance gives the
+    /// Jacobian that central differences of the closed form approximate (step 1e-6, tolerance
+    /// 1e-6 relative to the largest entry of each row), at random states in both rotation senses.
+    #[test]
+    fn generic_kernel_is_the_closed_form_and_differentiates_it() {
+        use crate::autodiff::Dual;
+        let mut rng = SplitMix64::new(0x5eed_0001);
+        for n in 0..200 {
+            let [x, y, xd, yd] = random_state(&mut rng);
+            let omega = if n % 2 == 0 { 1.3 } else { -0.7 };
+            let f = capone_force_signed(x, y, xd, yd, omega);
+            let g = capone_force_signed_generic(x, y, xd, yd, omega);
+            assert_eq!(f[0].to_bits(), g[0].to_bits());
+            assert_eq!(f[1].to_bits(), g[1].to_bits());
+            let d = capone_force_signed_generic(
+                Dual::<4>::variable(x, 0),
+                Dual::<4>::variable(y, 1),
+                Dual::<4>::variable(xd, 2),
+                Dual::<4>::variable(yd, 3),
+                Dual::<4>::constant(omega),
+            );
+            let base = [x, y, xd, yd];
+            for row in 0..2 {
+                let scale = d[row]
+                    .d
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max(v.abs()))
+                    .max(1e-12);
+                for col in 0..4 {
+                    let h = 1e-6;
+                    let (mut p, mut m) = (base, base);
+                    p[col] += h;
+                    m[col] -= h;
+                    let fp = capone_force_signed(p[0], p[1], p[2], p[3], omega);
+                    let fm = capone_force_signed(m[0], m[1], m[2], m[3], omega);
+                    let fd = (fp[row] - fm[row]) / (2.0 * h);
+                    assert!(
+                        (d[row].d[col] - fd).abs() < 1e-6 * scale,
+                        "state {n}, ∂f{row}/∂s{col}: dual {} vs fd {fd}",
+                        d[row].d[col]
+                    );
+                }
+            }
+        }
     }
 }
