@@ -70,8 +70,6 @@ pub fn state_names() -> &'static [&'static str; STATES] {
 /// is lost as d = 1 − ε² → 0.
 pub const FILM_RUPTURE_ECCENTRICITY: f64 = 0.99;
 
-/// Relative central-difference step of the bearing tangent in positions (spec §4.2: 10⁻⁶C).
-
 /// Explicit-time inputs at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearPairInputs {
