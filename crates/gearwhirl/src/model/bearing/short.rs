@@ -79,7 +79,7 @@ fn capone_kernel(x: f64, y: f64, qx: f64, qy: f64) -> [f64; 2] {
     ]
 }
 
-/// [`capone_kernel`] for any [`Scalar`](crate::autodiff::Scalar): the same operations in the same
+/// The Capone kernel (as in [`capone_force_signed`]) for any [`Scalar`](crate::autodiff::Scalar): the same operations in the same
 /// order, so the `f64` instance equals [`capone_force_signed`] bit for bit (tested), and a dual
 /// number instance gives the exact Jacobian of the force with respect to positions, velocities
 /// and speed (no step size). The branch at ρ = 0 is taken on the value.
