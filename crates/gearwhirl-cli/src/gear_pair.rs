@@ -6,6 +6,7 @@ use crate::output::OutDir;
 use crate::{Failure, StudyArgs};
 use gearwhirl::analysis::spectrum::{amplitude_spectrum, Window};
 use gearwhirl::config::FigureFormat;
+use gearwhirl::family::ModelFamily;
 use gearwhirl::gear_pair::run::{
     frequency_response, run_point, Direction, GearPairParameter, PointRun, ResponsePoint,
     RunSettings, Start,
@@ -15,7 +16,9 @@ use gearwhirl::gear_pair::whirl::{campbell, whirl_onset, WhirlOnset};
 use gearwhirl::model::backlash_gear_pair::equilibrium::{
     quasistatic_equilibrium, JournalEquilibrium, Quasistatic,
 };
-use gearwhirl::model::backlash_gear_pair::{BacklashGearPair, DOF, TP, XG, XP, YG, YP};
+use gearwhirl::model::backlash_gear_pair::{
+    BacklashGearPair, FirstOrderGearPair, DOF, STATES, TP, XG, XP, YP,
+};
 use gearwhirl_plot::{
     spectrum_figure, time_series_figure, write_figure, Figure, Format, Marker, Panel, Series, Style,
 };
@@ -581,10 +584,10 @@ fn write_simulation(
             m.operating().pinion_speed_rpm,
             m.operating().input_torque_nm
         )),
-        panels: vec![
-            orbit_panel("pinion journal", XP, YP, "x_p / C", "y_p / C"),
-            orbit_panel("gear journal", XG, YG, "x_g / C", "y_g / C"),
-        ],
+        panels: <FirstOrderGearPair as ModelFamily<STATES>>::bodies()
+            .iter()
+            .map(|b| orbit_panel(b.name, b.x, b.y, b.x_label, b.y_label))
+            .collect(),
         columns: 2,
         ..Figure::default()
     };

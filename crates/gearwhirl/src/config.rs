@@ -767,27 +767,11 @@ impl RawStudy {
         match param {
             SweepParameter::SpeedRatio => r.model.speed_ratio = value,
             SweepParameter::DampingRatio(body) => {
-                let p = &r.parameters;
-                let wn = match r.model.natural_frequency {
-                    NaturalFrequencyName::Shaft => {
-                        (p.shaft_stiffness_n_per_m / p.rotor_mass_kg).sqrt()
-                    }
-                    NaturalFrequencyName::Suspension => {
-                        (p.suspension_stiffness_n_per_m / p.housing_mass_kg).sqrt()
-                    }
+                let which = match r.model.natural_frequency {
+                    NaturalFrequencyName::Shaft => NaturalFrequency::Shaft,
+                    NaturalFrequencyName::Suspension => NaturalFrequency::Suspension,
                 };
-                let c = 2.0 * value * p.rotor_mass_kg * wn;
-                // ξ_m = c_m/(2 m_r ω_n) with c_m = 2ζ_m√(k_m0 m_e): the mesh is set through ζ_m.
-                let zeta_m =
-                    c / (2.0 * (p.mesh_stiffness_n_per_m * p.equivalent_mesh_mass_kg()).sqrt());
-                let p = &mut r.parameters;
-                match body {
-                    'm' => p.mesh_damping_ratio = zeta_m,
-                    'b' => p.housing_damping_ns_per_m = c,
-                    'j' => p.journal_damping_ns_per_m = c,
-                    'g' => p.gear_support_damping_ns_per_m = c,
-                    _ => p.rotor_damping_ns_per_m = c,
-                }
+                r.parameters = r.parameters.with_damping_ratio(which, *body, value);
             }
             SweepParameter::Path(path) => {
                 let mut v = toml::Value::try_from(&r).map_err(|e| toml_error("study", e))?;

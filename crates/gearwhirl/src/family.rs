@@ -258,4 +258,56 @@ mod tests {
         );
         assert_eq!(preset_of_toml("not toml ["), None);
     }
+
+    /// The family metadata is consistent with the state vector: every body's coordinates are
+    /// the `x_…`/`y_…` states of that body, every section signal names its state, every
+    /// classification component is a section signal (oracle: the state-name tables).
+    fn check_metadata<M: ModelFamily<N>, const N: usize>() {
+        let names = M::state_names();
+        for b in M::bodies() {
+            assert!(
+                names[b.x].starts_with("x_") && names[b.y].starts_with("y_"),
+                "{}",
+                b.name
+            );
+            assert_eq!(names[b.x][2..], names[b.y][2..], "{}", b.name);
+        }
+        for &(n, i) in M::section_signals() {
+            assert_eq!(names[i], n);
+        }
+        for c in M::classification_components() {
+            assert!(M::section_signals().iter().any(|&(_, i)| i == *c));
+        }
+        assert!(!M::sweep_parameters().is_empty());
+    }
+
+    #[test]
+    fn family_metadata_matches_the_state_vectors() {
+        use crate::model::backlash_gear_pair::FirstOrderGearPair;
+        use crate::model::water_gear_rotor::{WaterGearRotor, STATES};
+        use crate::model::water_gear_rotor_extended::{WaterGearRotorExtended, EXTENDED_STATES};
+        check_metadata::<WaterGearRotor, STATES>();
+        check_metadata::<WaterGearRotorExtended, EXTENDED_STATES>();
+        check_metadata::<FirstOrderGearPair, { crate::model::backlash_gear_pair::STATES }>();
+    }
+
+    /// The gear pair's default initial state is its quasistatic equilibrium: the accelerations
+    /// vanish there at the static inputs (oracle: the equilibrium residual, below 1e-6 m/s²).
+    #[test]
+    fn gear_pair_initial_state_is_at_rest_in_equilibrium() {
+        use crate::model::backlash_gear_pair::parameters::{GearPairParameters, OperatingPoint};
+        use crate::model::backlash_gear_pair::{BacklashGearPair, FirstOrderGearPair, STATES};
+        let m = BacklashGearPair::new(&GearPairParameters::default(), &OperatingPoint::default())
+            .unwrap();
+        let u = m.static_inputs();
+        let fo = FirstOrderGearPair::new(m).unwrap();
+        let x = fo.initial_state();
+        let mut dx = [0.0; STATES];
+        fo.rhs_with(0.0, &u, &x, &mut dx);
+        for (i, d) in dx.iter().enumerate() {
+            assert!(d.abs() < 1e-6, "state {i}: {d}");
+        }
+        let s = fo.summary(&x);
+        assert_eq!(s["contact_state"], "drive");
+    }
 }

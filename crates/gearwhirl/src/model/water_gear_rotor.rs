@@ -276,6 +276,42 @@ impl Parameters {
         Ok(())
     }
 
+    /// The reference natural frequency ω_n \[rad/s\] that defines the speed ratio s = ω/ω_n and
+    /// the damping ratios: √(k/m_r) of the shaft, or √(k_s/m_b) of the suspension.
+    pub fn reference_natural_frequency(&self, which: NaturalFrequency) -> f64 {
+        match which {
+            NaturalFrequency::Shaft => (self.shaft_stiffness_n_per_m / self.rotor_mass_kg).sqrt(),
+            NaturalFrequency::Suspension => {
+                (self.suspension_stiffness_n_per_m / self.housing_mass_kg).sqrt()
+            }
+        }
+    }
+
+    /// These parameters with the damping of `body` set to the damping ratio `ratio`, defined
+    /// on the rotor: c = 2 ratio m_r ω_n (`'b'` housing, `'j'` journal, `'g'` gear support, `'r'`
+    /// or any other the rotor), and for the mesh (`'m'`) ζ_m such that c_m/(2 m_r ω_n) = ratio with
+    /// c_m = 2ζ_m√(k_m0 m_e). The damping-ratio sweeps of a study use it.
+    pub fn with_damping_ratio(
+        &self,
+        which: NaturalFrequency,
+        body: char,
+        ratio: f64,
+    ) -> Parameters {
+        let wn = self.reference_natural_frequency(which);
+        let c = 2.0 * ratio * self.rotor_mass_kg * wn;
+        let zeta_m =
+            c / (2.0 * (self.mesh_stiffness_n_per_m * self.equivalent_mesh_mass_kg()).sqrt());
+        let mut p = self.clone();
+        match body {
+            'm' => p.mesh_damping_ratio = zeta_m,
+            'b' => p.housing_damping_ns_per_m = c,
+            'j' => p.journal_damping_ns_per_m = c,
+            'g' => p.gear_support_damping_ns_per_m = c,
+            _ => p.rotor_damping_ns_per_m = c,
+        }
+        p
+    }
+
     /// Effective torsional mesh mass m_e = 1/(r_p²/I_p + r_g²/I_g) \[kg\].
     pub fn equivalent_mesh_mass_kg(&self) -> f64 {
         1.0 / (self.pinion_radius_m.powi(2) / self.pinion_inertia_kg_m2
@@ -514,12 +550,7 @@ impl Groups {
         let k = p.shaft_stiffness_n_per_m;
         let m_r = p.rotor_mass_kg;
         let c = p.radial_clearance_m;
-        let wn = match o.natural_frequency {
-            NaturalFrequency::Shaft => (k / m_r).sqrt(),
-            NaturalFrequency::Suspension => {
-                (p.suspension_stiffness_n_per_m / p.housing_mass_kg).sqrt()
-            }
-        };
+        let wn = p.reference_natural_frequency(o.natural_frequency);
         let w = s * wn;
         let two = 2.0 * m_r * wn;
         let m_e = p.equivalent_mesh_mass_kg();

@@ -542,3 +542,94 @@ impl SecondOrderSystem<DOF> for BacklashGearPair {
         u64::from(m.drive_contact) | (u64::from(m.back_contact) << 1)
     }
 }
+
+/// The gear pair as a first-order system (`x = [q, q̇]`, 12 states) for the drivers that work on
+/// [`crate::system::DynamicalSystem`] (RK4, DOPRI5, Lyapunov estimators).
+pub type FirstOrderGearPair = crate::second_order::FirstOrder<BacklashGearPair, DOF, STATES>;
+
+/// The bodies whose orbits a gear-pair run draws: the two journals, in units of C.
+const GEAR_PAIR_BODIES: [crate::family::Body; 2] = [
+    crate::family::Body {
+        name: "pinion journal",
+        x: XP,
+        y: YP,
+        x_label: "x_p / C",
+        y_label: "y_p / C",
+    },
+    crate::family::Body {
+        name: "gear journal",
+        x: XG,
+        y: YG,
+        x_label: "x_g / C",
+        y_label: "y_g / C",
+    },
+];
+
+/// The signals a gear-pair run samples once per mesh period.
+const GEAR_PAIR_SECTION_SIGNALS: [(&str, usize); 6] = [
+    ("x_p", XP),
+    ("y_p", YP),
+    ("x_g", XG),
+    ("y_g", YG),
+    ("theta_p", TP),
+    ("theta_g", TG),
+];
+
+/// Sweep points of the gear pair are classified on the journal coordinates x_p, x_g.
+const GEAR_PAIR_CLASS_COMPONENTS: [usize; 2] = [XP, XG];
+
+const GEAR_PAIR_SWEEP_PARAMETERS: [crate::family::SweepableParameter; 2] = [
+    crate::family::SweepableParameter {
+        key: "pinion_speed_rpm",
+        label: "pinion speed",
+        unit: "rpm",
+    },
+    crate::family::SweepableParameter {
+        key: "input_torque_nm",
+        label: "input torque",
+        unit: "N·m",
+    },
+];
+
+impl crate::family::ModelFamily<STATES> for FirstOrderGearPair {
+    const PRESET: &'static str = "backlash-gear-pair";
+    fn state_names() -> &'static [&'static str; STATES] {
+        state_names()
+    }
+    fn bodies() -> &'static [crate::family::Body] {
+        &GEAR_PAIR_BODIES
+    }
+    fn section_signals() -> &'static [(&'static str, usize)] {
+        &GEAR_PAIR_SECTION_SIGNALS
+    }
+    fn classification_components() -> &'static [usize] {
+        &GEAR_PAIR_CLASS_COMPONENTS
+    }
+    fn sweep_parameters() -> &'static [crate::family::SweepableParameter] {
+        &GEAR_PAIR_SWEEP_PARAMETERS
+    }
+    /// The quasistatic equilibrium with zero velocities (centred journals with the first-guess
+    /// wind-up when it has none).
+    fn initial_state(&self) -> [f64; STATES] {
+        let m = self.inner();
+        let q = equilibrium::quasistatic_equilibrium(m, None, &Default::default())
+            .map(|e| e.q)
+            .unwrap_or_else(|_| equilibrium::first_guess(m));
+        Self::stack(&q, &[0.0; DOF])
+    }
+    fn summary(&self, x: &[f64; STATES]) -> serde_json::Value {
+        let m = self.inner();
+        let (q, v) = Self::split(x);
+        let (ep, eg) = m.eccentricities(&q);
+        let ms = m.mesh_state(0.0, &q, &v);
+        serde_json::json!({
+            "pinion_speed_rpm": m.operating().pinion_speed_rpm,
+            "input_torque_nm": m.operating().input_torque_nm,
+            "mesh_frequency_hz": m.mesh_frequency_hz(),
+            "pinion_eccentricity": ep,
+            "gear_eccentricity": eg,
+            "effective_backlash_m": ms.effective_backlash_m,
+            "contact_state": ms.state,
+        })
+    }
+}
