@@ -758,20 +758,14 @@ fn equilibrium_grid(
     let mut rows = Vec::new();
     let mut loci: Vec<(f64, Locus, Locus, Locus)> = Vec::new();
     let mut points = Vec::new();
-    for &t in torques {
-        let mut s = study.clone();
-        s.operating.input_torque_nm = t;
-        let base = s.model()?;
-        let c = base.clearance();
-        let mut guess = None;
+    let grid = gearwhirl::gear_pair::studies::equilibrium_grid(study, speeds, torques)?;
+    for (&t, row) in torques.iter().zip(&grid) {
         let (mut lp, mut lg, mut ecc) = (Vec::new(), Vec::new(), Vec::new());
-        for &rpm in speeds {
-            let mut op = *base.operating();
-            op.pinion_speed_rpm = rpm;
-            let m = base.with_operating(op)?;
-            match quasistatic_equilibrium(&m, guess, &study.equilibrium_settings()) {
+        for (&rpm, pt) in speeds.iter().zip(row) {
+            let m = &pt.model;
+            let c = m.clearance();
+            match &pt.result {
                 Ok(e) => {
-                    guess = Some(e.q);
                     rows.push(vec![
                         rpm,
                         t,
@@ -791,10 +785,9 @@ fn equilibrium_grid(
                     lp.push((e.pinion.x_m / c, e.pinion.y_m / c));
                     lg.push((e.gear.x_m / c, e.gear.y_m / c));
                     ecc.push((rpm, e.pinion.eccentricity_ratio));
-                    points.push(equilibrium_json(&m, &e));
+                    points.push(equilibrium_json(m, e));
                 }
                 Err(err) => {
-                    guess = None;
                     points.push(json!({"pinion_speed_rpm": rpm, "input_torque_nm": t, "status": format!("failed: {err}")}));
                 }
             }
@@ -858,11 +851,8 @@ fn whirl_study(
     torques: &[f64],
     campbell_rpm: &[f64],
 ) -> Result<Value, Failure> {
-    let mut onsets = Vec::new();
-    for &t in torques {
-        eprintln!("  whirl onset at {t} N·m …");
-        onsets.push(onset_of(study, t)?);
-    }
+    let onsets = gearwhirl::gear_pair::studies::whirl_onsets(study, torques)
+        .map_err(|e| Failure::Compute(format!("stability: {e}")))?;
     let rows: Vec<Vec<f64>> = onsets
         .iter()
         .map(|w| {
@@ -992,42 +982,26 @@ fn wedging_study(
     );
     let mut points = Vec::new();
     let mut assembled = Vec::new();
-    for (i, &t) in torques.iter().enumerate() {
+    let study_points =
+        gearwhirl::gear_pair::studies::wedging_study(study, shifts, torques, dynamic)?;
+    for (i, (&t, row)) in torques.iter().zip(&study_points).enumerate() {
         let (mut b, mut relief, mut wf) = (Vec::new(), Vec::new(), Vec::new());
-        let mut guess = None;
-        for &sx in shifts {
-            let mut s = study.clone();
-            s.operating.input_torque_nm = t;
-            s.parameters.gear_bearing_shift_x_m = sx;
-            let m = match s.model() {
-                Ok(m) => m,
+        for wp in row {
+            let sx = wp.shift_m;
+            let pt = match &wp.equilibrium {
+                Ok(pt) => pt,
                 Err(e) => {
                     points.push(json!({"shift_m": sx, "input_torque_nm": t, "status": format!("invalid: {e}")}));
                     continue;
                 }
             };
+            let m = &pt.model;
             if i == 0 {
                 assembled.push((sx * 1e6, m.assembled_backlash() * 1e6));
             }
-            match quasistatic_equilibrium(&m, guess, &study.equilibrium_settings()) {
+            match &pt.result {
                 Ok(e) => {
-                    guess = Some(e.q);
-                    let mut wedging_fraction = f64::NAN;
-                    if dynamic {
-                        let settings = study.run_settings()?;
-                        if let Ok(r) = run_point(
-                            &m,
-                            Start::State {
-                                q: e.q,
-                                v: [0.0; DOF],
-                            },
-                            &settings,
-                        ) {
-                            if r.status.is_ok() {
-                                wedging_fraction = r.statistics.wedging_fraction;
-                            }
-                        }
-                    }
+                    let wedging_fraction = wp.wedging_fraction.unwrap_or(f64::NAN);
                     b.push((sx * 1e6, e.effective_backlash_m * 1e6));
                     relief.push((sx * 1e6, (e.centre_distance_change_m - sx) * 1e6));
                     wf.push((sx * 1e6, wedging_fraction));
@@ -1040,13 +1014,12 @@ fn wedging_study(
                         f64::from(u8::from(e.wedged)),
                         wedging_fraction,
                     ]);
-                    let mut v = equilibrium_json(&m, &e);
+                    let mut v = equilibrium_json(m, e);
                     v["shift_m"] = json!(sx);
-                    v["wedging_fraction"] = json!(wedging_fraction);
+                    v["wedging_fraction"] = json!(wp.wedging_fraction);
                     points.push(v);
                 }
                 Err(err) => {
-                    guess = None;
                     points.push(json!({"shift_m": sx, "input_torque_nm": t, "status": format!("failed: {err}")}));
                 }
             }

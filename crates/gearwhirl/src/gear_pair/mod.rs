@@ -4,5 +4,6 @@
 //! ([`study`]). The model itself is [`crate::model::backlash_gear_pair`].
 
 pub mod run;
+pub mod studies;
 pub mod study;
 pub mod whirl;
