@@ -3,6 +3,7 @@
 //! ([`run`]), linear stability and the oil-whirl onset ([`whirl`]), and the family's study file
 //! ([`study`]). The model itself is [`crate::model::backlash_gear_pair`].
 
+pub mod chaos;
 pub mod run;
 pub mod study;
 pub mod whirl;
