@@ -96,7 +96,7 @@ fn formats(study: &GearPairStudy) -> Vec<Format> {
         .collect()
 }
 
-fn write_fig(
+pub(crate) fn write_fig(
     out: &mut OutDir,
     stem: &str,
     fig: &Figure,

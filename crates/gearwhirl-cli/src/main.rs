@@ -6,6 +6,7 @@
 mod commands;
 mod figures;
 mod gear_pair;
+mod gear_pair_chaos;
 mod kahraman_singh;
 mod output;
 mod progress;
@@ -124,6 +125,10 @@ enum Command {
         /// from chaotic points; doubles the cost).
         #[arg(long)]
         mle: bool,
+        /// Preset backlash-gear-pair with --param pinion_speed_rpm: also write the spectrum
+        /// cascade of SIGNAL (`dte`, `x_p`, `y_p`, `x_g`, `y_g`) from the same runs.
+        #[arg(long, value_name = "SIGNAL")]
+        waterfall: Option<String>,
     },
     /// Run every analysis a study file lists.
     Run {
@@ -293,6 +298,50 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate { study } if gear_pair::selected(&study) => gear_pair::simulate(&study),
         Command::Run { study, .. } if gear_pair::selected(&study) => gear_pair::run(&study),
+        Command::Bifurcation {
+            study,
+            param,
+            from,
+            to,
+            steps,
+            continuation,
+            resume,
+            mle,
+            waterfall,
+        } if gear_pair::selected(&study) => gear_pair_chaos::bifurcation(
+            &study,
+            &param,
+            from,
+            to,
+            steps,
+            continuation,
+            resume,
+            mle,
+            waterfall.as_deref(),
+        ),
+        Command::Lyapunov {
+            study,
+            spectrum,
+            separation,
+            data,
+            ..
+        } if gear_pair::selected(&study) => {
+            gear_pair_chaos::lyapunov(&study, spectrum, separation, data.data.is_some())
+        }
+        Command::Dimension {
+            study,
+            data,
+            theiler,
+            radii,
+        } if gear_pair::selected(&study) => gear_pair_chaos::dimension(
+            &study,
+            data.data.is_some(),
+            data.column.as_deref(),
+            data.embedding,
+            data.delay,
+            theiler,
+            radii.as_deref(),
+        ),
         Command::Keys { preset } if preset.as_deref() == Some(gear_pair_preset()) => {
             gear_pair::keys()
         }
@@ -336,7 +385,15 @@ fn main() -> ExitCode {
             continuation,
             resume,
             mle,
-        } => commands::bifurcation(&study, &param, from, to, steps, continuation, resume, mle),
+            waterfall,
+        } => {
+            if waterfall.is_some() {
+                return report(Failure::Input(
+                    "--waterfall is available only for the backlash-gear-pair preset".into(),
+                ));
+            }
+            commands::bifurcation(&study, &param, from, to, steps, continuation, resume, mle)
+        }
         Command::Run { study, resume } => commands::run(&study, resume),
         Command::Lyapunov {
             study,

@@ -191,7 +191,9 @@ pub struct BifurcationPoint {
     /// Section samples in plotted units, columns as [`SectionSignal::ALL`] (empty unless the
     /// run is ok).
     pub section: Vec<[f64; 5]>,
-    /// Distinct section points at [`SectionSettings::tolerance_c`] (0 unless ok).
+    /// Distinct section points at [`SectionSettings::tolerance_c`] (0 unless ok): among the
+    /// last `period` samples when the section is periodic, else over the last half of the
+    /// window (a slowly decaying transient would otherwise count as many points).
     pub distinct_points: usize,
     /// The period in mesh periods, if the section repeats within
     /// [`SectionSettings::max_period`].
@@ -303,8 +305,14 @@ fn finish_point(
     if let (Some(m), Some(r)) = (model, p.ok_run()) {
         let samples = section_samples(m, r, settings);
         let c: Vec<[f64; 5]> = samples.iter().map(|s| in_c(m, s)).collect();
-        p.distinct_points = distinct_section_points(&c, section.tolerance_c);
         p.period = section_period(&c, section.tolerance_c, section.max_period);
+        // A periodic section has (at most) p points; otherwise count the cloud over the last
+        // half, past the slowest transient remnant.
+        let tail = match p.period {
+            Some(k) => &c[c.len() - k..],
+            None => &c[c.len() / 2..],
+        };
+        p.distinct_points = distinct_section_points(tail, section.tolerance_c);
         p.section = samples;
     }
     p
