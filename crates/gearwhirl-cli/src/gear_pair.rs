@@ -99,7 +99,7 @@ fn formats(study: &GearPairStudy) -> Vec<Format> {
         .collect()
 }
 
-fn write_fig(
+pub(crate) fn write_fig(
     out: &mut OutDir,
     stem: &str,
     fig: &Figure,
