@@ -65,7 +65,7 @@ const GEAR_PAIR_COMMANDS: &[&str] = &[
     "keys",
 ];
 const REFERENCE_COMMANDS: &[&str] = &["simulate", "lyapunov", "dimension", "embed", "keys"];
-const KS_COMMANDS: &[&str] = &["response", "simulate", "keys"];
+const KS_COMMANDS: &[&str] = &["response", "keys"];
 
 /// Every preset this version knows, the default first.
 pub const PRESETS: &[PresetInfo] = &[
