@@ -20,13 +20,7 @@ use std::time::Instant;
 
 /// Loads the study from a file or a preset and applies `--set`s.
 pub(crate) fn load(args: &StudyArgs) -> Result<(Study, String), Failure> {
-    let mut sets = Vec::new();
-    for s in &args.sets {
-        let Some((k, v)) = s.split_once('=') else {
-            return Err(Failure::Input(format!("--set `{s}`: expected KEY=VALUE")));
-        };
-        sets.push((k.trim().to_string(), v.trim().to_string()));
-    }
+    let sets = args.set_pairs()?;
     let raw = match (&args.study, &args.preset) {
         (Some(_), Some(_)) => {
             return Err(Failure::Input(

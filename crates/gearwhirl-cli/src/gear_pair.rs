@@ -12,7 +12,7 @@ use gearwhirl::gear_pair::run::{
     RunSettings, Start,
 };
 use gearwhirl::gear_pair::study::{GearPairAnalysis, GearPairStudy, PRESET};
-use gearwhirl::gear_pair::whirl::{campbell, whirl_onset, WhirlOnset};
+use gearwhirl::gear_pair::whirl::{campbell, WhirlOnset};
 use gearwhirl::model::backlash_gear_pair::equilibrium::{
     quasistatic_equilibrium, JournalEquilibrium, Quasistatic,
 };
@@ -29,30 +29,12 @@ use std::time::Instant;
 
 /// Whether the arguments select this family (a study file tagged with it, or `--preset`).
 pub fn selected(args: &StudyArgs) -> bool {
-    match (&args.study, &args.preset) {
-        (_, Some(p)) => p == PRESET,
-        (Some(path), None) => std::fs::read_to_string(path)
-            .ok()
-            .and_then(|t| gearwhirl::family::preset_of_toml(&t))
-            .is_some_and(|p| p == PRESET),
-        (None, None) => false,
-    }
-}
-
-fn parse_sets(args: &StudyArgs) -> Result<Vec<(String, String)>, Failure> {
-    args.sets
-        .iter()
-        .map(|s| {
-            s.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
-                .ok_or_else(|| Failure::Input(format!("--set `{s}`: expected KEY=VALUE")))
-        })
-        .collect()
+    args.names_preset(PRESET)
 }
 
 /// Loads the study (file or preset defaults) with its `--set`s, validated.
 pub fn load(args: &StudyArgs) -> Result<(GearPairStudy, String), Failure> {
-    let sets = parse_sets(args)?;
+    let sets = args.set_pairs()?;
     let study = match (&args.study, &args.preset) {
         (Some(_), Some(_)) => {
             return Err(Failure::Input(
@@ -192,26 +174,13 @@ fn onset_json(w: &WhirlOnset) -> Value {
     })
 }
 
-fn onset_of(study: &GearPairStudy, torque: f64) -> Result<WhirlOnset, Failure> {
-    let mut s = study.clone();
-    s.operating.input_torque_nm = torque;
-    let m = s.model()?;
-    let st = &study.stability;
-    whirl_onset(
-        &m,
-        st.lower_rpm,
-        st.upper_rpm,
-        st.grid_points,
-        st.tolerance_rpm,
-        &study.equilibrium_settings(),
-    )
-    .map_err(|e| Failure::Compute(format!("stability at {torque} N·m: {e}")))
-}
-
 /// `gearwhirl stability`: the oil-whirl onset at the study's torque.
 pub fn stability(args: &StudyArgs) -> Result<ExitCode, Failure> {
     let (study, text) = load(args)?;
-    let w = onset_of(&study, study.operating.input_torque_nm)?;
+    let torque = study.operating.input_torque_nm;
+    let w = gearwhirl::gear_pair::studies::whirl_onsets(&study, &[torque])
+        .map_err(|e| Failure::Compute(format!("stability at {torque} N·m: {e}")))?
+        .remove(0);
     let v = onset_json(&w);
     if let Some(dir) = &args.out {
         let mut out = OutDir::create(dir)?;

@@ -14,26 +14,11 @@ use std::time::Instant;
 
 /// Whether the arguments select this preset.
 pub fn selected(args: &StudyArgs) -> bool {
-    match (&args.study, &args.preset) {
-        (_, Some(p)) => p == PRESET,
-        (Some(path), None) => std::fs::read_to_string(path)
-            .ok()
-            .and_then(|t| gearwhirl::family::preset_of_toml(&t))
-            .is_some_and(|p| p == PRESET),
-        (None, None) => false,
-    }
+    args.names_preset(PRESET)
 }
 
 fn load(args: &StudyArgs) -> Result<(KahramanSinghStudy, String), Failure> {
-    let sets: Vec<(String, String)> = args
-        .sets
-        .iter()
-        .map(|s| {
-            s.split_once('=')
-                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
-                .ok_or_else(|| Failure::Input(format!("--set `{s}`: expected KEY=VALUE")))
-        })
-        .collect::<Result<_, _>>()?;
+    let sets = args.set_pairs()?;
     let study = match &args.study {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {

@@ -50,6 +50,33 @@ pub struct StudyArgs {
     pub threads: Option<usize>,
 }
 
+impl StudyArgs {
+    /// The `--set KEY=VALUE` pairs, trimmed; a `--set` without `=` is bad input.
+    pub fn set_pairs(&self) -> Result<Vec<(String, String)>, Failure> {
+        self.sets
+            .iter()
+            .map(|s| {
+                s.split_once('=')
+                    .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+                    .ok_or_else(|| Failure::Input(format!("--set `{s}`: expected KEY=VALUE")))
+            })
+            .collect()
+    }
+
+    /// Whether the arguments name the preset `name`: by `--preset`, or by the `preset = "…"`
+    /// of the study file when there is no `--preset`.
+    pub fn names_preset(&self, name: &str) -> bool {
+        match (&self.study, &self.preset) {
+            (_, Some(p)) => p == name,
+            (Some(path), None) => std::fs::read_to_string(path)
+                .ok()
+                .and_then(|t| gearwhirl::family::preset_of_toml(&t))
+                .is_some_and(|p| p == name),
+            (None, None) => false,
+        }
+    }
+}
+
 /// A measured series and its embedding.
 #[derive(Args, Debug, Clone)]
 pub struct DataOpts {

@@ -57,13 +57,7 @@ pub fn load(args: &StudyArgs) -> Result<ReferenceStudy, Failure> {
             "--threads = 0 is out of range: allowed >= 1".into(),
         ));
     }
-    let mut sets = Vec::new();
-    for s in &args.sets {
-        let Some((k, v)) = s.split_once('=') else {
-            return Err(Failure::Input(format!("--set `{s}`: expected KEY=VALUE")));
-        };
-        sets.push((k.trim().to_string(), v.trim().to_string()));
-    }
+    let sets = args.set_pairs()?;
     let study = match (&args.study, &args.preset) {
         (Some(path), _) => {
             let text = std::fs::read_to_string(path).map_err(|e| {

@@ -667,7 +667,7 @@ pub fn sweep_parameter_help() -> &'static str {
      [parameters] key such as `unbalance_m`, or a dotted path such as `model.contact_ratio`"
 }
 
-fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
+pub(crate) fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
     let mut cur = v;
     for part in path.split('.') {
         cur = cur.as_table()?.get(part)?;
@@ -675,7 +675,11 @@ fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
     Some(cur)
 }
 
-fn set_path(v: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), InputError> {
+pub(crate) fn set_path(
+    v: &mut toml::Value,
+    path: &str,
+    value: toml::Value,
+) -> Result<(), InputError> {
     let parts: Vec<&str> = path.split('.').collect();
     let mut cur = v;
     for (k, part) in parts.iter().enumerate() {
@@ -703,7 +707,7 @@ pub fn parse_set_value(text: &str) -> toml::Value {
     }
 }
 
-fn toml_error(context: &str, e: impl std::fmt::Display) -> InputError {
+pub(crate) fn toml_error(context: &str, e: impl std::fmt::Display) -> InputError {
     InputError::invalid(context, e.to_string().trim().replace('\n', " "))
 }
 

@@ -1,50 +1,13 @@
-#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`.
+#![allow(unsafe_code)] // the shared counting global allocator needs `unsafe impl GlobalAlloc`.
 //! The hot loop allocates nothing per step: a counting global allocator shows that the number
 //! of allocations of a run does not grow with the number of steps.
 
 use gearwhirl::analysis::response::{run_response, ResponseSettings};
 use gearwhirl::integrate::rk4::Rk4Mode;
 use gearwhirl::model::water_gear_rotor::{Options, Parameters, WaterGearRotor};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by *this* thread. The test harness (its output capture, other tests,
-    /// the main thread) allocates concurrently on other threads; a process-wide counter saw
-    /// those and failed 7 times in 30 under load. `const` initialisation and a `Cell<usize>`
-    /// (no destructor) mean the thread-local itself never allocates, so it is safe to touch
-    /// from inside the allocator.
-    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // `try_with` fails only while the thread is being torn down; those calls are not ours.
-    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn thread_allocations() -> usize {
-    THREAD_ALLOCATIONS.with(|c| c.get())
-}
-
-// SAFETY: forwards to the system allocator, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::thread_allocations;
 
 fn allocations_of(transient: u32, mode: Rk4Mode) -> usize {
     let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), 1.0).unwrap();

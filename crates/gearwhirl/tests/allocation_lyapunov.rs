@@ -1,4 +1,4 @@
-#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`.
+#![allow(unsafe_code)] // the shared counting global allocator needs `unsafe impl GlobalAlloc`.
 //! The tangent-dynamics kernels (QR spectrum, tangent-vector MLE) allocate nothing per step:
 //! with the same number of convergence records, a run 10× longer makes exactly as many
 //! allocations.
@@ -7,45 +7,9 @@ use gearwhirl::analysis::lyapunov::{
     mle_flow, mle_map, spectrum_flow, spectrum_map, JacobianSource, QrSettings, TimeBase,
 };
 use gearwhirl::reference::{Henon, Lorenz};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by *this* thread. The test harness (output capture, the main thread)
-    /// allocates concurrently on other threads; the process-wide counter this test used before
-    /// saw those and failed under load (23 against 19 allocations, 2026-12-16). `const`
-    /// initialisation and a `Cell<usize>` mean the thread-local itself never allocates.
-    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // `try_with` fails only while the thread is being torn down; those calls are not ours.
-    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn thread_allocations() -> usize {
-    THREAD_ALLOCATIONS.with(|c| c.get())
-}
-
-// SAFETY: forwards to the system allocator, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::thread_allocations;
 
 /// Settings with `measured` intervals and always 10 convergence records.
 fn settings(measured: u64, jacobian: JacobianSource) -> QrSettings {

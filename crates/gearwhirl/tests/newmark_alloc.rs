@@ -1,4 +1,4 @@
-#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`.
+#![allow(unsafe_code)] // the shared counting global allocator needs `unsafe impl GlobalAlloc`.
 //! The Newmark step loop allocates nothing: a counting global allocator (thread-local
 //! counter, the pattern of `tests/allocation.rs`) shows that the number of allocations of a
 //! run does not grow with the number of steps, for both schemes, with switch location, on the
@@ -8,42 +8,9 @@
 use gearwhirl::integrate::newmark::{newmark_run, NewmarkConfig, NewmarkScheme};
 use gearwhirl::reference::kahraman_singh::{KahramanSingh, KahramanSinghParameters};
 use gearwhirl::second_order::{Matrix, SecondOrderSystem};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by *this* thread (other test threads allocate concurrently). `const`
-    /// initialisation and a `Cell<usize>` mean the thread-local itself never allocates.
-    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn thread_allocations() -> usize {
-    THREAD_ALLOCATIONS.with(|c| c.get())
-}
-
-// SAFETY: forwards to the system allocator, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_allocator.rs"]
+mod counting_allocator;
+use counting_allocator::thread_allocations;
 
 /// Six unit masses in a chain, grounded at the left, unit springs and dampers 0.02; the
 /// spring between masses 3 and 4 has a dead zone of half-width 0.1; mass 6 is forced by

@@ -21,7 +21,7 @@
 //! Every table denies unknown keys; `--set key=value` may name only existing keys.
 
 use super::run::{newmark_tolerances, RunSettings};
-use crate::config::{parse_set_value, FigureFormat, RawOutput};
+use crate::config::{lookup, parse_set_value, set_path, toml_error, FigureFormat, RawOutput};
 use crate::error::{require_finite, require_positive, InputError};
 use crate::integrate::newmark::{NewmarkConfig, NewmarkScheme, Predictor};
 use crate::model::backlash_gear_pair::equilibrium::EquilibriumSettings;
@@ -279,14 +279,6 @@ impl Default for GearPairStudy {
     }
 }
 
-fn toml_error(context: &str, e: impl std::fmt::Display) -> InputError {
-    InputError::invalid(context, e.to_string().trim().replace('\n', " "))
-}
-
-fn lookup<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
-    path.split('.').try_fold(v, |v, k| v.get(k))
-}
-
 impl GearPairStudy {
     /// Parses and validates a study from TOML text, then applies `--set` overrides (only
     /// existing keys).
@@ -318,18 +310,7 @@ impl GearPairStudy {
                     hint: Some("see `gearwhirl keys --preset backlash-gear-pair`".into()),
                 });
             }
-            let mut parts: Vec<&str> = key.split('.').collect();
-            let last = parts.pop().unwrap_or_default();
-            let mut t = &mut v;
-            for p in parts {
-                t = t
-                    .get_mut(p)
-                    .ok_or_else(|| InputError::invalid("--set", format!("no table `{p}`")))?;
-            }
-            let table = t.as_table_mut().ok_or_else(|| {
-                InputError::invalid("--set", format!("`{key}` is not in a table"))
-            })?;
-            table.insert(last.to_string(), parse_set_value(text));
+            set_path(&mut v, key, parse_set_value(text))?;
         }
         let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
         toml::from_str(&text).map_err(|e| toml_error("--set", e))

@@ -16,7 +16,7 @@
 use crate::model::backlash_gear_pair::equilibrium::{
     quasistatic_equilibrium, EquilibriumError, EquilibriumSettings, Quasistatic,
 };
-use crate::model::backlash_gear_pair::{BacklashGearPair, DOF, STATES, XG, XP, YG, YP};
+use crate::model::backlash_gear_pair::{BacklashGearPair, DOF, XG, XP, YG, YP};
 use crate::second_order::SecondOrderSystem;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
@@ -82,25 +82,21 @@ pub enum StabilityError {
 }
 
 /// The state matrix `A = [[0, I], [−M⁻¹K_T, −M⁻¹C_T]]` of `model` linearised at `eq`, with
-/// the static inputs (mean mesh stiffness, no unbalance) of the equilibrium solve.
-pub fn state_matrix(model: &BacklashGearPair, eq: &Quasistatic) -> DMatrix<f64> {
+/// the static inputs (mean mesh stiffness, no unbalance) of the equilibrium solve
+/// ([`crate::analysis::stability::state_matrix`] of the model's tangents there); `None` if the
+/// mass matrix is not positive definite (the model's validation excludes it).
+pub fn state_matrix(model: &BacklashGearPair, eq: &Quasistatic) -> Option<DMatrix<f64>> {
     let u = model.static_inputs();
     let (mut f, mut k, mut c) = ([0.0; DOF], [[0.0; DOF]; DOF], [[0.0; DOF]; DOF]);
     model.tangent_with(0.0, &u, &eq.q, &[0.0; DOF], &mut f, &mut k, &mut c);
-    let mass = model.mass();
-    DMatrix::from_fn(STATES, STATES, |i, j| match (i < DOF, j < DOF) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - DOF == i)),
-        (false, true) => -k[i - DOF][j] / mass[i - DOF][i - DOF],
-        (false, false) => -c[i - DOF][j - DOF] / mass[i - DOF][i - DOF],
-    })
+    crate::analysis::stability::state_matrix(&model.mass(), &k, &c).ok()
 }
 
 /// Eigenvalues of the linearisation at `eq`, rigid torsional pair dropped when there is no
 /// torsional support.
 pub fn linearise(model: &BacklashGearPair, eq: &Quasistatic) -> Result<Linearised, StabilityError> {
     let speed_rpm = model.operating().pinion_speed_rpm;
-    let a = state_matrix(model, eq);
+    let a = state_matrix(model, eq).ok_or(StabilityError::Eigen { speed_rpm })?;
     if !a.iter().all(|v| v.is_finite()) {
         return Err(StabilityError::Eigen { speed_rpm });
     }

@@ -14,7 +14,7 @@
 
 use super::kahraman_singh::{FrequencyResponseSettings, KahramanSinghParameters};
 use super::KahramanSingh as KahramanSing;
-use crate::config::{parse_set_value, RawOutput};
+use crate::config::{lookup, parse_set_value, set_path, toml_error, RawOutput};
 use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 
@@ -53,10 +53,6 @@ impl Default for KahramanSinghStudy {
     }
 }
 
-fn toml_error(context: &str, e: impl std::fmt::Display) -> InputError {
-    InputError::invalid(context, e.to_string().trim().replace('\n', " "))
-}
-
 impl KahramanSinghStudy {
     /// Parses (or takes the defaults), applies `--set`s (existing keys only) and validates.
     pub fn load(
@@ -70,17 +66,13 @@ impl KahramanSinghStudy {
         };
         let mut v = toml::Value::try_from(&study).map_err(|e| toml_error("study", e))?;
         for (key, value) in sets {
-            let (table, field) = key.split_once('.').unwrap_or(("", key));
-            let exists = v.get(table).and_then(|t| t.get(field)).is_some();
-            if !exists || field.contains('.') {
+            if lookup(&v, key).is_none() {
                 return Err(InputError::UnknownKey {
                     key: key.clone(),
                     hint: Some("see `gearwhirl keys --preset kahraman-singh`".into()),
                 });
             }
-            if let Some(t) = v.get_mut(table).and_then(|t| t.as_table_mut()) {
-                t.insert(field.to_string(), parse_set_value(value));
-            }
+            set_path(&mut v, key, parse_set_value(value))?;
         }
         let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
         let study: KahramanSinghStudy =
