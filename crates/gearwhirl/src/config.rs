@@ -27,11 +27,12 @@ use crate::analysis::lyapunov::{BenettinSettings, EarlyStop};
 use crate::analysis::response::ResponseSettings;
 use crate::error::{require_finite, require_positive, InputError};
 use crate::integrate::rk4::Rk4Mode;
+use crate::model::bearing::finite_film::FiniteFilmSettings;
 use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use crate::model::bearing::FilmLaw;
 use crate::model::water_gear_rotor::{
-    LineOfAction, MeshStiffness, NaturalFrequency, Options, Parameters, Torsion, WaterGearRotor,
-    STATES,
+    AsperitySettings, FilmSettings, LineOfAction, MeshStiffness, NaturalFrequency, Options,
+    Parameters, RoughFilmSettings, Torsion, WaterGearRotor, STATES,
 };
 use crate::model::water_gear_rotor_extended::{
     ExtendedVariants, PinionRotor, RotorLayout, TwoStationRotor, WaterGearRotorExtended,
@@ -59,6 +60,9 @@ pub struct RawStudy {
     /// Model options and the operating point.
     #[serde(default)]
     pub model: RawModel,
+    /// Level-1 film settings.
+    #[serde(default)]
+    pub film: RawFilm,
     /// Initial state overrides, by state name (`x_b`, `y_j`, `dq`, …), in units of C.
     #[serde(default)]
     pub initial: BTreeMap<String, f64>,
@@ -83,6 +87,108 @@ pub enum FilmLawName {
     ShortPiFilm,
     /// Long bearing, π-film.
     LongPiFilm,
+    /// Level 1: short-bearing average Reynolds quadrature (flow factors, contact factor,
+    /// shear flow, local turbulence, asperity contact), settings in `[film]`.
+    #[serde(rename = "level-1")]
+    Level1,
+    /// The finite-length Reynolds solver, tabulated over (ε, α); settings in `[film]`.
+    Finite,
+}
+
+/// The `[film]` table: settings of the Level-1 film law (`model.film_law = "level-1"`),
+/// ignored by the Level-0 closed forms. Defaults: spec §11.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawFilm {
+    /// Midpoint-rule points of the circumferential quadrature (≥ 32; spec: 120–180).
+    pub quadrature_points: usize,
+    /// rms roughness of the journal σ₁ \[m\]; 0 with `bush_rms_m = 0` gives a smooth film.
+    pub journal_rms_m: f64,
+    /// rms roughness of the bush σ₂ \[m\] (the stationary surface).
+    pub bush_rms_m: f64,
+    /// Peklenik number of the journal roughness γ₁, in [1/9, 9] (1: isotropic).
+    pub journal_peklenik: f64,
+    /// Peklenik number of the bush roughness γ₂, in [1/9, 9].
+    pub bush_peklenik: f64,
+    /// Contact factor: `wu-zheng` (default) or `mean-gap` (Patir–Cheng).
+    pub contact_factor: crate::model::bearing::mixed::ContactFactor,
+    /// Greenwood–Tripp asperity contact on (default) or off.
+    pub asperity: bool,
+    /// ηβσ of the asperity model (0.03–0.06 typical).
+    pub eta_beta_sigma: f64,
+    /// σ/β of the asperity model (10⁻⁴–10⁻² typical).
+    pub sigma_over_beta: f64,
+    /// Composite modulus E′ \[Pa\], 1/E′ = (1−ν₁²)/E₁ + (1−ν₂²)/E₂.
+    pub composite_modulus_pa: f64,
+    /// Cavitation model of the finite film (`model.film_law = "finite"`):
+    /// `half-sommerfeld`, `swift-stieber` (default) or `raimondi-boyd`.
+    pub finite_cavitation: crate::model::bearing::finite::study::CavitationName,
+    /// Circumferential nodes of each static solve of the finite-film table.
+    pub finite_n_circumferential: usize,
+    /// Axial intervals (half length) of each static solve of the table.
+    pub finite_n_axial: usize,
+    /// Eccentricity nodes of the table (≥ 8).
+    pub table_eccentricities: usize,
+    /// Film-action direction nodes of the table (≥ 16).
+    pub table_directions: usize,
+    /// Largest tabulated eccentricity (a run beyond it stops, reported as out of range).
+    pub table_max_eccentricity: f64,
+}
+
+impl Default for RawFilm {
+    fn default() -> Self {
+        let f = FilmSettings::default();
+        let r = f.rough.unwrap_or_default();
+        let a = r.asperity.expect("default asperity settings");
+        RawFilm {
+            quadrature_points: f.quadrature_points,
+            journal_rms_m: r.journal_rms_m,
+            bush_rms_m: r.bush_rms_m,
+            journal_peklenik: r.journal_peklenik,
+            bush_peklenik: r.bush_peklenik,
+            contact_factor: r.contact_factor,
+            asperity: true,
+            eta_beta_sigma: a.eta_beta_sigma,
+            sigma_over_beta: a.sigma_over_beta,
+            composite_modulus_pa: a.composite_modulus_pa,
+            finite_cavitation: crate::model::bearing::finite::study::CavitationName::SwiftStieber,
+            finite_n_circumferential: f.finite.n_circumferential,
+            finite_n_axial: f.finite.n_axial,
+            table_eccentricities: f.finite.table_eccentricities,
+            table_directions: f.finite.table_directions,
+            table_max_eccentricity: f.finite.max_eccentricity,
+        }
+    }
+}
+
+impl RawFilm {
+    /// The model's film settings.
+    pub fn settings(&self) -> FilmSettings {
+        let smooth = self.journal_rms_m == 0.0 && self.bush_rms_m == 0.0;
+        FilmSettings {
+            quadrature_points: self.quadrature_points,
+            rough: (!smooth).then_some(RoughFilmSettings {
+                journal_rms_m: self.journal_rms_m,
+                bush_rms_m: self.bush_rms_m,
+                journal_peklenik: self.journal_peklenik,
+                bush_peklenik: self.bush_peklenik,
+                contact_factor: self.contact_factor,
+                asperity: self.asperity.then_some(AsperitySettings {
+                    eta_beta_sigma: self.eta_beta_sigma,
+                    sigma_over_beta: self.sigma_over_beta,
+                    composite_modulus_pa: self.composite_modulus_pa,
+                }),
+            }),
+            finite: FiniteFilmSettings {
+                cavitation: self.finite_cavitation.model(),
+                n_circumferential: self.finite_n_circumferential,
+                n_axial: self.finite_n_axial,
+                table_eccentricities: self.table_eccentricities,
+                table_directions: self.table_directions,
+                max_eccentricity: self.table_max_eccentricity,
+            },
+        }
+    }
 }
 
 /// Turbulence model names in study files.
@@ -97,6 +203,16 @@ pub enum TurbulenceName {
     Constantinescu,
     /// Hirs bulk flow.
     Hirs,
+}
+
+/// The turbulence model a name selects (at every Reynolds number).
+pub fn turbulence_model(name: TurbulenceName) -> Turbulence {
+    Turbulence::new(match name {
+        TurbulenceName::Laminar => TurbulenceModel::Laminar,
+        TurbulenceName::NgPan => TurbulenceModel::NgPan,
+        TurbulenceName::Constantinescu => TurbulenceModel::Constantinescu,
+        TurbulenceName::Hirs => TurbulenceModel::Hirs,
+    })
 }
 
 /// Torsion variant names.
@@ -740,6 +856,7 @@ impl RawStudy {
             title: None,
             parameters: Parameters::default(),
             model: RawModel::default(),
+            film: RawFilm::default(),
             initial: BTreeMap::new(),
             integration: RawIntegration::default(),
             output: RawOutput::default(),
@@ -838,7 +955,10 @@ impl RawStudy {
                 FilmLawName::ShortCapone => FilmLaw::ShortCapone,
                 FilmLawName::ShortPiFilm => FilmLaw::ShortPiFilm,
                 FilmLawName::LongPiFilm => FilmLaw::LongPiFilm,
+                FilmLawName::Level1 => FilmLaw::Level1,
+                FilmLawName::Finite => FilmLaw::Finite,
             },
+            film: self.film.settings(),
             turbulence: Turbulence {
                 model: match m.turbulence {
                     TurbulenceName::Laminar => TurbulenceModel::Laminar,
@@ -873,6 +993,8 @@ impl RawStudy {
             eccentricity_limit: m.eccentricity_limit,
         };
         options.validate("model.")?;
+        // The film settings are checked at load (not when the first sweep point builds it).
+        crate::model::water_gear_rotor::build_film(&self.parameters, &options, m.speed_ratio)?;
 
         let variants = ExtendedVariants {
             separate_pinion: m.pinion == PinionName::Separate,
@@ -1394,7 +1516,7 @@ mod tests {
             .unwrap_err();
         assert!(e.to_string().contains("model.speed"));
         let e = raw
-            .with_sets(&[("model.film_law".into(), "finite".into())])
+            .with_sets(&[("model.film_law".into(), "finite-element".into())])
             .unwrap_err();
         assert!(e.to_string().contains("unknown variant"), "{e}");
     }

@@ -48,6 +48,37 @@ impl InputError {
         }
     }
 
+    /// The same error with the field's leading `from` replaced by `to` (a component validated
+    /// under its own names, reported under the study key that set it). Field names that do
+    /// not start with `from` are kept, except that a field equal to `from` becomes `to`.
+    pub fn renamed(self, from: &str, to: &str) -> Self {
+        let fix = |f: String| {
+            if f == from {
+                to.to_owned()
+            } else if let Some(rest) = f.strip_prefix(from) {
+                format!("{to}{rest}")
+            } else {
+                f
+            }
+        };
+        match self {
+            InputError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => InputError::OutOfRange {
+                field: fix(field),
+                value,
+                allowed,
+            },
+            InputError::Invalid { field, message } => InputError::Invalid {
+                field: fix(field),
+                message,
+            },
+            other => other,
+        }
+    }
+
     /// Shorthand for [`InputError::Invalid`].
     pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
         InputError::Invalid {

@@ -10,6 +10,7 @@
 //! arithmetic, so their trajectories must agree bit for bit.
 
 use gearwhirl::integrate::rk4::{integrate_grid, Rk4Config, Rk4Mode};
+use gearwhirl::model::bearing::film::{FilmForceLaw, JournalKinematics};
 use gearwhirl::model::water_gear_rotor::{
     squeeze_coefficient, Forcing, Groups, LineOfAction, Options, Parameters, Torsion,
     WaterGearRotor,
@@ -131,13 +132,15 @@ impl HeldStateModel {
 
     fn film(&self, z: &[f64; EXTENDED_STATES], b: usize, j: usize) -> [f64; 2] {
         const V: usize = EXT_VELOCITY_OFFSET;
-        self.base.options().film_law.force_unit_spin(
-            z[j] - z[b],
-            z[j + 1] - z[b + 1],
-            z[j + V] - z[b + V],
-            z[j + 1 + V] - z[b + 1 + V],
-            self.c[16],
-        )
+        self.base
+            .station()
+            .law()
+            .force(&JournalKinematics::unit_spin(
+                z[j] - z[b],
+                z[j + 1] - z[b + 1],
+                z[j + V] - z[b + V],
+                z[j + 1 + V] - z[b + 1 + V],
+            ))
     }
 
     fn dead_zone(&self, d: f64) -> f64 {

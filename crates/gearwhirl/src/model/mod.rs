@@ -67,7 +67,7 @@ impl RotorModel<{ water_gear_rotor::STATES }> for WaterGearRotor {
         WaterGearRotor::default_initial_state(self)
     }
     fn max_eccentricity(x: &[f64; water_gear_rotor::STATES]) -> f64 {
-        WaterGearRotor::eccentricity_ratio(x)
+        Self::eccentricity_ratio(x)
     }
     fn equilibrium_guess(&self) -> [f64; water_gear_rotor::STATES] {
         let mut x = WaterGearRotor::default_initial_state(self);

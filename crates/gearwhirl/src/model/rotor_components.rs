@@ -22,10 +22,8 @@
 //! | [`GearBody`] | x_g″ = −(2ξ_g/(α_g s)) x_g′ − κ_g x_g/(α_g s²) + Φ n_x/α_g | `cg1`, `cg2`, `cgf` |
 //! | [`PinionJoint`] | x_p″ = −(2ξ_p/(α_p s))(x_p′ − x_r′) − κ_p(x_p − x_r)/(α_p s²) − Φ n_x/α_p | `cp1`, `cp2`, `cpp1`, `cpp2`, `inv_ap` |
 
-use super::bearing::FilmLaw;
-use super::water_gear_rotor::{
-    squeeze_coefficient, Groups, LineOfAction, MeshStiffness, Options, Torsion,
-};
+use super::bearing::film::{Film, FilmForceLaw, JournalKinematics};
+use super::water_gear_rotor::{Groups, LineOfAction, MeshStiffness, Options, Torsion};
 use std::f64::consts::TAU;
 
 /// Positions and τ-velocities of one planar body, in units of C (and C per unit τ).
@@ -247,11 +245,21 @@ impl HousingGroups {
     }
 }
 
+/// Squared film eccentricity ε² = |(x_j − x_b, y_j − y_b)|² of a housing and a journal
+/// position (units of C).
+#[inline(always)]
+pub fn film_eccentricity_squared(housing: [f64; 2], journal: [f64; 2]) -> f64 {
+    let dx = journal[0] - housing[0];
+    let dy = journal[1] - housing[1];
+    dx * dx + dy * dy
+}
+
 /// One bearing station: the housing on its linear + cubic suspension (damper, V4 quadratic
-/// damper) and the journal, coupled by the water film (film law and turbulence factor of the
-/// model), the journal tied to the disc by k/2.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Station {
+/// damper) and the journal, coupled by the water film (the film law `F`, any
+/// [`FilmForceLaw`], and the model's global turbulence factor), the journal tied to the disc
+/// by k/2.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Station<F = Film> {
     /// 2ξ_b/(α_b s).
     cb1: f64,
     /// 1/(α_b s²).
@@ -275,17 +283,16 @@ pub struct Station {
     /// (σT/s)(1/α_j + 1/α_b), the ε- and law-independent part of the spec §7.2 rate.
     rate: f64,
     /// Film force law.
-    law: FilmLaw,
-    /// 24R²/L² (long-bearing unit conversion).
-    long_to_short: f64,
+    law: F,
     /// Squared film eccentricity at which the divergence guard stops a run.
     e_limit2: f64,
 }
 
-impl Station {
+impl<F: FilmForceLaw> Station<F> {
     /// The station with housing `h`, the journal and film of groups `g`, at speed ratio `s`
-    /// (`s2 = s²/stiffness_scale`).
-    pub fn new(g: &Groups, h: &HousingGroups, o: &Options, s: f64, s2: f64) -> Station {
+    /// (`s2 = s²/stiffness_scale`), with film law `law` (unit positive spin: the station
+    /// evaluates it with ω = 1 in the time τ = ωt).
+    pub fn new(g: &Groups, h: &HousingGroups, o: &Options, s: f64, s2: f64, law: F) -> Self {
         let fb = g.sigma / s;
         Station {
             cb1: 2.0 * h.xi_b / (h.alpha_b * s),
@@ -300,8 +307,7 @@ impl Station {
             gs: g.gravity / (s * s),
             rate: g.sigma * g.turbulence_factor / g.speed_ratio
                 * (1.0 / g.alpha_j + 1.0 / h.alpha_b),
-            law: o.film_law,
-            long_to_short: g.long_to_short,
+            law,
             e_limit2: o.eccentricity_limit * o.eccentricity_limit,
         }
     }
@@ -309,13 +315,12 @@ impl Station {
     /// Dimensionless film force (f_x, f_y) on the journal, in units of F_B.
     #[inline(always)]
     pub fn film_force(&self, housing: &Planar, journal: &Planar) -> [f64; 2] {
-        self.law.force_unit_spin(
+        self.law.force(&JournalKinematics::unit_spin(
             journal.position[0] - housing.position[0],
             journal.position[1] - housing.position[1],
             journal.velocity[0] - housing.velocity[0],
             journal.velocity[1] - housing.velocity[1],
-            self.long_to_short,
-        )
+        ))
     }
 
     /// Housing acceleration along one axis, without gravity:
@@ -348,12 +353,10 @@ impl Station {
         ]
     }
 
-    /// Squared film eccentricity ε² = |(x_j − x_b, y_j − y_b)|².
+    /// Squared film eccentricity ε² = |(x_j − x_b, y_j − y_b)|² ([`film_eccentricity_squared`]).
     #[inline(always)]
     pub fn eccentricity_squared(housing: [f64; 2], journal: [f64; 2]) -> f64 {
-        let dx = journal[0] - housing[0];
-        let dy = journal[1] - housing[1];
-        dx * dx + dy * dy
+        film_eccentricity_squared(housing, journal)
     }
 
     /// `true` while ε² is below the guard's limit (`false` for NaN too).
@@ -367,12 +370,17 @@ impl Station {
         self.e_limit2
     }
 
+    /// The film law.
+    pub fn law(&self) -> &F {
+        &self.law
+    }
+
     /// Squeeze-film damping rate per unit τ (spec §7.2) at this film:
     /// `(σT/s)(1/α_j + 1/α_b)·c(ε²)` with the film law's squeeze coefficient c.
     #[inline]
     pub fn film_rate(&self, housing: [f64; 2], journal: [f64; 2]) -> f64 {
         let e2 = Self::eccentricity_squared(housing, journal).min(0.999_999);
-        self.rate * squeeze_coefficient(self.law, self.long_to_short, e2)
+        self.rate * self.law.squeeze_coefficient(e2)
     }
 }
 

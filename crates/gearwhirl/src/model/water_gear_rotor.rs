@@ -13,13 +13,19 @@
 //! The dimensionless equations are written out in `docs/theory.md` exactly as implemented here;
 //! every group is recomputed from the dimensional parameters at each speed ratio `s`.
 
+use super::bearing::average::{AverageShortFilm, MixedFilm};
+use super::bearing::film::{self, Film, FilmForceLaw, LongPiFilm};
+use super::bearing::finite_film::{FiniteFilmSettings, FiniteFilmTable};
 use super::bearing::long::long_to_short_units;
+use super::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
 use super::bearing::turbulence::{Turbulence, TurbulenceModel};
 use super::bearing::FilmLaw;
-use super::rotor_components::{Disc, GearBody, GearMesh, HousingGroups, MeshLine, Planar, Station};
+use super::rotor_components::{
+    film_eccentricity_squared, Disc, GearBody, GearMesh, HousingGroups, MeshLine, Planar, Station,
+};
 use crate::error::{require_non_negative, require_positive, InputError};
 use crate::system::{DynamicalSystem, StateFault};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// Number of first-order states (9 DOF).
 pub const STATES: usize = 18;
@@ -431,6 +437,8 @@ pub enum NaturalFrequency {
 pub struct Options {
     /// Film force law (default: Capone short bearing).
     pub film_law: FilmLaw,
+    /// Settings of the Level-1 film (quadrature, roughness, asperity contact).
+    pub film: FilmSettings,
     /// Turbulence multiplier at the mean Reynolds number (Level 0).
     pub turbulence: Turbulence,
     /// Torsional model of the mesh.
@@ -451,6 +459,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             film_law: FilmLaw::ShortCapone,
+            film: FilmSettings::default(),
             turbulence: Turbulence {
                 model: TurbulenceModel::NgPan,
                 laminar_below_transition: None,
@@ -499,6 +508,139 @@ impl Options {
         }
         Ok(())
     }
+}
+
+/// Roughness and asperity contact of a Level-1 film (spec §5.5; defaults spec §11: σ = 2 µm
+/// on the bush, γ = 1, journal smooth; Greenwood–Tripp ηβσ = 0.05, σ/β = 0.001,
+/// E′ = 20 MPa).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoughFilmSettings {
+    /// rms roughness of the journal σ₁ \[m\] (≥ 0).
+    pub journal_rms_m: f64,
+    /// rms roughness of the bush σ₂ \[m\] (≥ 0).
+    pub bush_rms_m: f64,
+    /// Peklenik number of the journal γ₁, in [1/9, 9].
+    pub journal_peklenik: f64,
+    /// Peklenik number of the bush γ₂, in [1/9, 9].
+    pub bush_peklenik: f64,
+    /// Contact factor model.
+    pub contact_factor: ContactFactor,
+    /// Greenwood–Tripp asperity contact (`None`: off).
+    pub asperity: Option<AsperitySettings>,
+}
+
+/// Greenwood–Tripp parameters (spec §5.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AsperitySettings {
+    /// ηβσ (asperity density × summit radius × σ), typically 0.03–0.06.
+    pub eta_beta_sigma: f64,
+    /// σ/β, typically 10⁻⁴–10⁻².
+    pub sigma_over_beta: f64,
+    /// Composite modulus E′ \[Pa\], 1/E′ = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (Greenwood–Tripp's own
+    /// convention, [`super::bearing::mixed::ModulusConvention::Reduced`]).
+    pub composite_modulus_pa: f64,
+}
+
+impl Default for RoughFilmSettings {
+    fn default() -> Self {
+        RoughFilmSettings {
+            journal_rms_m: 0.0,
+            bush_rms_m: 2e-6,
+            journal_peklenik: 1.0,
+            bush_peklenik: 1.0,
+            contact_factor: ContactFactor::WuZheng,
+            asperity: Some(AsperitySettings {
+                eta_beta_sigma: 0.05,
+                sigma_over_beta: 0.001,
+                composite_modulus_pa: 20e6,
+            }),
+        }
+    }
+}
+
+/// Settings of the Level-1 film law (`[film]` in a study file); ignored by the Level-0 laws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilmSettings {
+    /// Midpoint-rule points of the circumferential quadrature (≥ 32; spec §5.9: 120–180).
+    pub quadrature_points: usize,
+    /// The rough film (`None`: smooth surfaces, flow factors 1, no contact).
+    pub rough: Option<RoughFilmSettings>,
+    /// The finite-length film table (`model.film_law = "finite"`).
+    pub finite: FiniteFilmSettings,
+}
+
+impl Default for FilmSettings {
+    fn default() -> Self {
+        FilmSettings {
+            quadrature_points: 144,
+            rough: Some(RoughFilmSettings::default()),
+            finite: FiniteFilmSettings::default(),
+        }
+    }
+}
+
+/// Builds the film law `o.film_law` of a model with parameters `p` at speed ratio `s`: the
+/// Level-0 closed forms, or the Level-1 quadrature with its local turbulence at the mean
+/// Reynolds number Re = ρωRC/μ and its contact scale at the spin ω = s·ω_n (both fixed for
+/// the run). Validates the film settings (fields named under `film.`).
+pub fn build_film(p: &Parameters, o: &Options, s: f64) -> Result<Film, InputError> {
+    Ok(match o.film_law {
+        FilmLaw::ShortCapone => Film::ShortCapone,
+        FilmLaw::ShortPiFilm => Film::ShortPiFilm,
+        FilmLaw::LongPiFilm => Film::LongPiFilm(LongPiFilm {
+            long_to_short: long_to_short_units(p.bearing_radius_m / p.bearing_length_m),
+        }),
+        FilmLaw::Level1 => {
+            let g = Groups::new(p, o, s);
+            let mixed = match o.film.rough {
+                None => None,
+                Some(r) if r.journal_rms_m == 0.0 && r.bush_rms_m == 0.0 => None,
+                Some(r) => {
+                    let roughness = Roughness::new(
+                        r.journal_rms_m,
+                        r.bush_rms_m,
+                        r.journal_peklenik,
+                        r.bush_peklenik,
+                    )
+                    .map_err(|e| e.renamed("roughness.", "film."))?;
+                    let asperity = match r.asperity {
+                        None => None,
+                        Some(a) => Some(
+                            AsperityContact::new(
+                                a.eta_beta_sigma,
+                                a.sigma_over_beta,
+                                a.composite_modulus_pa,
+                            )
+                            .map_err(|e| e.renamed("roughness.", "film."))?,
+                        ),
+                    };
+                    Some(MixedFilm::new(
+                        roughness,
+                        p.radial_clearance_m,
+                        p.bearing_length_m,
+                        p.viscosity(),
+                        g.spin_rad_s,
+                        r.contact_factor,
+                        asperity,
+                    )?)
+                }
+            };
+            let law =
+                AverageShortFilm::new(o.film.quadrature_points, o.turbulence, g.reynolds, mixed)
+                    .map_err(|e| {
+                        e.renamed("model.film_quadrature_points", "film.quadrature_points")
+                    })?;
+            Film::Level1(std::sync::Arc::new(law))
+        }
+        FilmLaw::Finite => {
+            let ld = p.bearing_length_m / (2.0 * p.bearing_radius_m);
+            let table = FiniteFilmTable::shared(ld, o.film.finite).map_err(|e| match e {
+                super::bearing::finite::ReynoldsError::Input(i) => i,
+                other => InputError::invalid("film", format!("finite film table: {other}")),
+            })?;
+            Film::Finite(table)
+        }
+    })
 }
 
 /// The dimensionless groups of spec §4 at one speed ratio.
@@ -555,7 +697,8 @@ pub struct Groups {
     pub stiffness_scale: f64,
     /// Mean Reynolds number Re = ρ_w ω R C/μ.
     pub reynolds: f64,
-    /// Turbulence multiplier T(Re) applied to the film force.
+    /// Global turbulence multiplier T(Re) applied to the film force (1 for a law that applies
+    /// turbulence locally, [`FilmForceLaw::includes_turbulence`]).
     pub turbulence_factor: f64,
     /// Conversion of the long-bearing force unit to F_B: 24 R²/L².
     pub long_to_short: f64,
@@ -577,8 +720,11 @@ impl Groups {
         let two = 2.0 * m_r * wn;
         let m_e = p.equivalent_mesh_mass_kg();
         let re = p.density_kg_per_m3 * w * p.bearing_radius_m * c / p.viscosity();
-        // Short bearings scale with k_z/12, long ones with k_x/12 (spec §5.4).
-        let tf = if matches!(o.film_law, FilmLaw::LongPiFilm) {
+        // Short bearings scale with k_z/12, long ones with k_x/12 (spec §5.4); a law with
+        // local turbulence (Level 1) applies it itself.
+        let tf = if o.film_law.local_turbulence() {
+            1.0
+        } else if o.film_law.is_long() {
             o.turbulence.long_factor(re)
         } else {
             o.turbulence.short_factor(re)
@@ -636,26 +782,29 @@ pub struct Forcing {
     pub error_rate: f64,
 }
 
-/// Radial squeeze-film damping coefficient of a film law at ε², in units of F_B per unit
-/// ε′: short bearing (π-film or Capone) `2π(1+2ε²)/(1−ε²)^{5/2}` (spec §7.2), long π-film
-/// `(24R²/L²)·(π − 16/(π(2+ε²)))/(1−ε²)^{3/2}` (spec §5.3 converted to F_B).
+/// Radial squeeze-film damping coefficient of a Level-0 film law at ε², in units of F_B per
+/// unit ε′: short bearing (π-film or Capone) `2π(1+2ε²)/(1−ε²)^{5/2}` (spec §7.2), long
+/// π-film `(24R²/L²)·(π − 16/(π(2+ε²)))/(1−ε²)^{3/2}` (spec §5.3 converted to F_B); the
+/// Level-1 law's own estimate is [`FilmForceLaw::squeeze_coefficient`].
 #[inline]
 pub fn squeeze_coefficient(law: FilmLaw, long_to_short: f64, e2: f64) -> f64 {
-    let one = 1.0 - e2;
     match law {
-        FilmLaw::LongPiFilm => long_to_short * (PI - 16.0 / (PI * (2.0 + e2))) / (one * one.sqrt()),
-        _ => 2.0 * PI * (1.0 + 2.0 * e2) / (one * one * one.sqrt()),
+        FilmLaw::LongPiFilm => LongPiFilm { long_to_short }.squeeze_coefficient(e2),
+        _ => film::CaponeShort.squeeze_coefficient(e2),
     }
 }
 
 /// The seed-000 model at one speed ratio, ready to integrate: a composition of the
 /// [`super::rotor_components`] (one station standing for both symmetric ones, the disc
 /// carrying the pinion, the gear body, the mesh along its line of action).
+///
+/// Generic over the film law `F` ([`FilmForceLaw`]); [`WaterGearRotor::new`] builds the
+/// run-time [`Film`] the options select, [`WaterGearRotor::with_film`] takes any law.
 #[derive(Debug, Clone, PartialEq)]
-pub struct WaterGearRotor {
+pub struct WaterGearRotor<F = Film> {
     groups: Groups,
     options: Options,
-    station: Station,
+    station: Station<F>,
     disc: Disc,
     gear: GearBody,
     mesh: GearMesh,
@@ -663,17 +812,34 @@ pub struct WaterGearRotor {
 }
 
 impl WaterGearRotor {
-    /// Builds the model at speed ratio `s` from validated parameters and options.
+    /// Builds the model at speed ratio `s` from validated parameters and options, with the
+    /// film law the options select ([`build_film`]).
     pub fn new(p: &Parameters, o: &Options, s: f64) -> Result<Self, InputError> {
         p.validate("parameters.")?;
         o.validate("model.")?;
         require_positive("speed_ratio", s)?;
+        let film = build_film(p, o, s)?;
+        Self::with_film(p, o, s, film)
+    }
+}
+
+impl<F: FilmForceLaw + Clone> WaterGearRotor<F> {
+    /// Builds the model at speed ratio `s` with the film law `film` (evaluated at unit positive
+    /// spin, in units of F_B, time τ = ωt). When the law applies turbulence itself
+    /// ([`FilmForceLaw::includes_turbulence`]) the global factor T(Re) is 1.
+    pub fn with_film(p: &Parameters, o: &Options, s: f64, film: F) -> Result<Self, InputError> {
+        p.validate("parameters.")?;
+        o.validate("model.")?;
+        require_positive("speed_ratio", s)?;
         check_mesh_levels(p, o)?;
-        let g = Groups::new(p, o, s);
+        let mut g = Groups::new(p, o, s);
+        if film.includes_turbulence() {
+            g.turbulence_factor = 1.0;
+        }
         // Stiffness terms scale with k/(m_r ω²) = stiffness_scale/s²; gravity with G/s².
         let s2 = s * s / g.stiffness_scale;
         Ok(WaterGearRotor {
-            station: Station::new(&g, &HousingGroups::of(&g), o, s, s2),
+            station: Station::new(&g, &HousingGroups::of(&g), o, s, s2, film),
             disc: Disc::new(&g, s, s2),
             gear: GearBody::new(&g, s, s2),
             mesh: GearMesh::new(&g, o, s, s2),
@@ -694,7 +860,7 @@ impl WaterGearRotor {
     }
 
     /// The bearing station (station 1 of the extended layouts).
-    pub fn station(&self) -> &Station {
+    pub fn station(&self) -> &Station<F> {
         &self.station
     }
 
@@ -774,7 +940,7 @@ impl WaterGearRotor {
     }
 }
 
-impl DynamicalSystem<STATES> for WaterGearRotor {
+impl<F: FilmForceLaw + Clone> DynamicalSystem<STATES> for WaterGearRotor<F> {
     type Inputs = Forcing;
 
     #[inline]
@@ -852,7 +1018,7 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
     #[inline]
     fn check_step(&self, z: &[f64; STATES]) -> Result<(), StateFault> {
         use index::*;
-        let e2 = Station::eccentricity_squared([z[X_B], z[Y_B]], [z[X_J], z[Y_J]]);
+        let e2 = film_eccentricity_squared([z[X_B], z[Y_B]], [z[X_J], z[Y_J]]);
         if e2 < self.station.eccentricity_limit_squared() {
             return Ok(());
         }
@@ -873,7 +1039,7 @@ impl DynamicalSystem<STATES> for WaterGearRotor {
             let index = z.iter().position(|v| !v.is_finite()).unwrap_or(0);
             return Err(StateFault::NonFinite { index });
         }
-        let e2 = Station::eccentricity_squared([z[X_B], z[Y_B]], [z[X_J], z[Y_J]]);
+        let e2 = film_eccentricity_squared([z[X_B], z[Y_B]], [z[X_J], z[Y_J]]);
         if e2 >= self.station.eccentricity_limit_squared() {
             return Err(StateFault::FilmRupture {
                 eccentricity_ratio: e2.sqrt(),

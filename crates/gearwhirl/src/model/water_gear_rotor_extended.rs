@@ -97,12 +97,16 @@
 //! Φ     = κ_m(τ) f_b(δ)/s² + (2ξ_m/s) δ′,   δ = (x_m − x_g) n_x + (y_m − y_g) n_y + q − ê(τ)
 //! ```
 
-use super::rotor_components::{Disc, HousingGroups, PinionJoint, Planar, Station};
-use super::water_gear_rotor::{
-    Forcing, Groups, Options, Parameters, Torsion, WaterGearRotor, STATES as BASE_STATES,
-    STATE_NAMES as BASE_STATE_NAMES, VELOCITY_OFFSET as BASE_VELOCITY_OFFSET,
+use super::bearing::film::{Film, FilmForceLaw};
+use super::rotor_components::{
+    film_eccentricity_squared, Disc, HousingGroups, PinionJoint, Planar, Station,
 };
-use crate::error::InputError;
+use super::water_gear_rotor::{
+    build_film, Forcing, Groups, Options, Parameters, Torsion, WaterGearRotor,
+    STATES as BASE_STATES, STATE_NAMES as BASE_STATE_NAMES,
+    VELOCITY_OFFSET as BASE_VELOCITY_OFFSET,
+};
+use crate::error::{require_positive, InputError};
 use crate::system::{DynamicalSystem, StateFault};
 use std::marker::PhantomData;
 
@@ -316,14 +320,16 @@ pub struct VariantGroups {
 /// The seed-000 model with the variant bodies of layout `L` (`N = 2·L::DOF` states) at one
 /// speed ratio, ready to integrate. Use it through [`PinionRotor`], [`TwoStationRotor`] and
 /// [`WaterGearRotorExtended`].
+///
+/// Generic over the film law `F` like the base model ([`WaterGearRotor`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct ExtendedRotor<L, const N: usize> {
+pub struct ExtendedRotor<L, const N: usize, F = Film> {
     /// The base model at the same parameters: it supplies the groups, the forcing inputs,
     /// station 1, the disc, the gear body, the mesh and its line of action.
-    base: WaterGearRotor,
+    base: WaterGearRotor<F>,
     variant_groups: VariantGroups,
-    /// Station 2 (used with V3).
-    station2: Station,
+    /// Station 2 (used with V3), with the same film law.
+    station2: Station<F>,
     /// The pinion joint (used with V2).
     pinion: PinionJoint,
     /// Fastest rate of the pinion body per unit τ (V2), see [`DynamicalSystem::stiffness_rate`].
@@ -339,14 +345,26 @@ pub type TwoStationRotor = ExtendedRotor<TwoStations, TWO_STATION_STATES>;
 pub type WaterGearRotorExtended = ExtendedRotor<PinionAndTwoStations, EXTENDED_STATES>;
 
 impl<L: Layout, const N: usize> ExtendedRotor<L, N> {
+    /// Builds the model at speed ratio `s` from validated parameters and options, with the
+    /// film law the options select ([`build_film`]).
+    pub fn new(p: &Parameters, o: &Options, s: f64) -> Result<Self, InputError> {
+        p.validate("parameters.")?;
+        o.validate("model.")?;
+        require_positive("speed_ratio", s)?;
+        let film = build_film(p, o, s)?;
+        Self::with_film(p, o, s, film)
+    }
+}
+
+impl<L: Layout, const N: usize, F: FilmForceLaw + Clone> ExtendedRotor<L, N, F> {
     /// The layout's size, checked at compile time.
     const SIZE_OK: () = assert!(N == 2 * L::DOF, "ExtendedRotor: N must be 2·L::DOF");
 
-    /// Builds the model at speed ratio `s` from validated parameters and options.
-    pub fn new(p: &Parameters, o: &Options, s: f64) -> Result<Self, InputError> {
+    /// Builds the model at speed ratio `s` with the film law `film` at both stations.
+    pub fn with_film(p: &Parameters, o: &Options, s: f64, film: F) -> Result<Self, InputError> {
         let () = Self::SIZE_OK;
         // Validates p, o and s and computes the base groups and components.
-        let base = WaterGearRotor::new(p, o, s)?;
+        let base = WaterGearRotor::with_film(p, o, s, film.clone())?;
         let g = *base.groups();
         // Stiffness terms scale with stiffness_scale/s² (see the base model).
         let s2 = s * s / g.stiffness_scale;
@@ -384,7 +402,7 @@ impl<L: Layout, const N: usize> ExtendedRotor<L, N> {
         let pinion_rate = 0.5 * dd + (0.25 * dd * dd + kk).sqrt();
         Ok(ExtendedRotor {
             variant_groups: vg,
-            station2: Station::new(&g, &housing2, o, s, s2),
+            station2: Station::new(&g, &housing2, o, s, s2, film),
             pinion: PinionJoint::new(&g, ap, vg.xi_p, vg.kappa_p, s, s2),
             pinion_rate,
             base,
@@ -393,7 +411,7 @@ impl<L: Layout, const N: usize> ExtendedRotor<L, N> {
     }
 
     /// The base model at the same parameters (its components are this model's shared ones).
-    pub fn base(&self) -> &WaterGearRotor {
+    pub fn base(&self) -> &WaterGearRotor<F> {
         &self.base
     }
 
@@ -483,7 +501,9 @@ impl<L: Layout, const N: usize> ExtendedRotor<L, N> {
     }
 }
 
-impl<L: Layout, const N: usize> DynamicalSystem<N> for ExtendedRotor<L, N> {
+impl<L: Layout, const N: usize, F: FilmForceLaw + Clone> DynamicalSystem<N>
+    for ExtendedRotor<L, N, F>
+{
     type Inputs = Forcing;
 
     #[inline]
@@ -621,7 +641,7 @@ impl<L: Layout, const N: usize> DynamicalSystem<N> for ExtendedRotor<L, N> {
         let limit = self.base.station().eccentricity_limit_squared();
         let films = [Some(X_B), L::STATION2];
         for b in films.into_iter().flatten() {
-            let e2 = Station::eccentricity_squared([z[b], z[b + 1]], [z[b + 2], z[b + 3]]);
+            let e2 = film_eccentricity_squared([z[b], z[b + 1]], [z[b + 2], z[b + 3]]);
             if e2 >= limit {
                 return Err(StateFault::FilmRupture {
                     eccentricity_ratio: e2.sqrt(),

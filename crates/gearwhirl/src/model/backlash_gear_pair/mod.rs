@@ -30,11 +30,11 @@ pub mod parameters;
 mod tests;
 
 use crate::error::InputError;
-use crate::model::bearing::short::capone_force_signed;
+use crate::model::bearing::film::{Film, FilmForceLaw, JournalKinematics};
 use crate::second_order::SecondOrderSystem;
 use crate::system::StateFault;
 use mesh::{GearGeometry, Mesh, MeshState, StiffnessWave};
-use parameters::{DrivingWheel, GearPairParameters, OperatingPoint};
+use parameters::{BearingFilmLaw, DrivingWheel, GearPairParameters, OperatingPoint};
 use std::f64::consts::TAU;
 
 /// Degrees of freedom.
@@ -99,6 +99,8 @@ pub struct BacklashGearPair {
     clearance: f64,
     /// n_b μ R L³/(4C²) \[N·s\].
     bearing_scale: f64,
+    /// Film laws of the pinion and the gear journal (each built for its shaft speed).
+    films: [Film; 2],
     mass: [f64; DOF],
     static_force: [f64; DOF],
     stiffness: [f64; DOF],
@@ -133,6 +135,10 @@ impl BacklashGearPair {
             * p.bearing_radius_m
             * p.bearing_length_m.powi(3)
             / (4.0 * c * c);
+        let films = [
+            bearing_film(p, omega_p.abs())?,
+            bearing_film(p, omega_g.abs())?,
+        ];
         let t = op.input_torque_nm;
         let (tp, tg) = match p.driving_wheel {
             DrivingWheel::Pinion => (t, -t * rg / rp),
@@ -152,6 +158,7 @@ impl BacklashGearPair {
             omega_m,
             clearance: c,
             bearing_scale,
+            films,
             mass: [mp, mp, jp, mg, mg, jg],
             static_force: [mp * g * gc, mp * g * gs, tp, mg * g * gc, mg * g * gs, tg],
             stiffness: [
@@ -311,20 +318,30 @@ impl BacklashGearPair {
         )
     }
 
-    /// Film force on one journal \[N\]: n_b μRL³/(4C²) · Capone(x/C, y/C, ẋ/C, ẏ/C, ω).
+    /// Film force on journal `k` (0: pinion, 1: gear) \[N\]: n_b μRL³/(4C²) · f(x/C, y/C,
+    /// ẋ/C, ẏ/C, ω) with the shaft's film law f ([`FilmForceLaw`], Capone by default).
     #[inline]
-    fn journal_force(&self, x: f64, y: f64, xd: f64, yd: f64, omega: f64) -> [f64; 2] {
+    fn journal_force(&self, k: usize, x: f64, y: f64, xd: f64, yd: f64, omega: f64) -> [f64; 2] {
         let ic = 1.0 / self.clearance;
-        let f = capone_force_signed(x * ic, y * ic, xd * ic, yd * ic, omega);
+        let f = self.films[k].force(&JournalKinematics {
+            position: [x * ic, y * ic],
+            velocity: [xd * ic, yd * ic],
+            omega,
+        });
         [self.bearing_scale * f[0], self.bearing_scale * f[1]]
+    }
+
+    /// The film laws of the pinion and the gear journal.
+    pub fn films(&self) -> &[Film; 2] {
+        &self.films
     }
 
     /// Bearing forces on the journals, `[[F_x^p, F_y^p], [F_x^g, F_y^g]]` \[N\] (all n_b
     /// bearings of each shaft).
     pub fn bearing_forces(&self, q: &[f64; DOF], v: &[f64; DOF]) -> [[f64; 2]; 2] {
         [
-            self.journal_force(q[XP], q[YP], v[XP], v[YP], self.omega_p),
-            self.journal_force(q[XG], q[YG], v[XG], v[YG], self.omega_g),
+            self.journal_force(0, q[XP], q[YP], v[XP], v[YP], self.omega_p),
+            self.journal_force(1, q[XG], q[YG], v[XG], v[YG], self.omega_g),
         ]
     }
 
@@ -333,12 +350,13 @@ impl BacklashGearPair {
         self.bearing_scale
     }
 
-    /// Adds the bearing tangent of one journal at translation indices `(ix, iy)` to `k`, `c`:
-    /// exact, by forward-mode dual numbers over the Capone closed form
-    /// ([`crate::model::bearing::short::capone_force_signed_generic`], seeds x̄, ȳ, ẋ/C, ẏ/C),
-    /// one evaluation instead of the eight of central differences (spec §4.2 allows either).
+    /// Adds the bearing tangent of journal `which` at translation indices `(ix, iy)` to `k`,
+    /// `c`: the film law's Jacobian ([`FilmForceLaw::jacobian`]; exact for Capone, by
+    /// forward-mode dual numbers, one evaluation instead of the eight of central differences,
+    /// spec §4.2 allows either).
     fn add_bearing_tangent(
         &self,
+        which: usize,
         ix: usize,
         iy: usize,
         omega: f64,
@@ -347,30 +365,19 @@ impl BacklashGearPair {
         k: &mut Matrix,
         c: &mut Matrix,
     ) {
-        use crate::autodiff::Dual;
         let ic = 1.0 / self.clearance;
-        let mut xb = q[ix] * ic;
-        let (yb, xdb, ydb) = (q[iy] * ic, v[ix] * ic, v[iy] * ic);
-        // At the film-action zero (X = ωx̄ − 2ȳ′ = 0 = Y = ωȳ + 2x̄′, e.g. a centred journal at
-        // rest) the closed form is 0/0 although the force is differentiable there (Ocvirk: F_t ≈
-        // πε to first order); the derivative is taken 1e-9 C away, an O(1e-9) relative error.
-        if omega * xb - 2.0 * ydb == 0.0 && omega * yb + 2.0 * xdb == 0.0 {
-            xb += 1e-9;
-        }
-        let f = crate::model::bearing::short::capone_force_signed_generic(
-            Dual::<4>::variable(xb, 0),
-            Dual::<4>::variable(yb, 1),
-            Dual::<4>::variable(xdb, 2),
-            Dual::<4>::variable(ydb, 3),
-            Dual::<4>::constant(omega),
-        );
+        let j = self.films[which].jacobian(&JournalKinematics {
+            position: [q[ix] * ic, q[iy] * ic],
+            velocity: [v[ix] * ic, v[iy] * ic],
+            omega,
+        });
         // F = scale·f(q/C, v/C): ∂F/∂q = scale/C · ∂f/∂q̄.
         let s = self.bearing_scale * ic;
         for (row, i) in [(0usize, ix), (1, iy)] {
-            k[i][ix] -= s * f[row].d[0];
-            k[i][iy] -= s * f[row].d[1];
-            c[i][ix] -= s * f[row].d[2];
-            c[i][iy] -= s * f[row].d[3];
+            k[i][ix] -= s * j.d_position[row][0];
+            k[i][iy] -= s * j.d_position[row][1];
+            c[i][ix] -= s * j.d_velocity[row][0];
+            c[i][iy] -= s * j.d_velocity[row][1];
         }
     }
 
@@ -392,6 +399,75 @@ impl BacklashGearPair {
         f[XG] += bg[0] + u.unbalance[2];
         f[YG] += bg[1] + u.unbalance[3];
     }
+}
+
+/// The film law of one journal at shaft speed `speed_rad_s` (> 0): Capone, the Level-1
+/// quadrature of [`crate::model::bearing::average`] (144 points, the bush roughness, the
+/// Wu–Zheng contact factor, local turbulence at Re = ρωRC/μ, Greenwood–Tripp contact with
+/// ηβσ = 0.05 and σ/β = 0.001 when a modulus is given), or the tabulated finite film of
+/// [`crate::model::bearing::finite_film`] at the bearing's L/D.
+pub fn bearing_film(p: &GearPairParameters, speed_rad_s: f64) -> Result<Film, InputError> {
+    use crate::model::bearing::average::{AverageShortFilm, MixedFilm};
+    use crate::model::bearing::finite_film::{FiniteFilmSettings, FiniteFilmTable};
+    use crate::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
+    use std::sync::Arc;
+    Ok(match p.bearing_film_law {
+        BearingFilmLaw::ShortCapone => Film::ShortCapone,
+        BearingFilmLaw::Level1 => {
+            let c = p.bearing_clearance_m;
+            let mixed = if p.bearing_roughness_m > 0.0 {
+                let r = Roughness::new(0.0, p.bearing_roughness_m, 1.0, 1.0).map_err(|e| {
+                    e.renamed("roughness.bush_rms_m", "parameters.bearing_roughness_m")
+                })?;
+                let a = if p.bearing_asperity_modulus_pa > 0.0 {
+                    Some(
+                        AsperityContact::new(0.05, 0.001, p.bearing_asperity_modulus_pa).map_err(
+                            |e| {
+                                e.renamed(
+                                    "roughness.composite_modulus_pa",
+                                    "parameters.bearing_asperity_modulus_pa",
+                                )
+                            },
+                        )?,
+                    )
+                } else {
+                    None
+                };
+                Some(MixedFilm::new(
+                    r,
+                    c,
+                    p.bearing_length_m,
+                    p.viscosity_pa_s,
+                    speed_rad_s,
+                    ContactFactor::WuZheng,
+                    a,
+                )?)
+            } else {
+                None
+            };
+            let re = p.oil_density_kg_m3 * speed_rad_s * p.bearing_radius_m * c / p.viscosity_pa_s;
+            let turbulence = crate::config::turbulence_model(p.bearing_turbulence);
+            Film::Level1(Arc::new(AverageShortFilm::new(144, turbulence, re, mixed)?))
+        }
+        BearingFilmLaw::Finite => {
+            let settings = FiniteFilmSettings {
+                cavitation: p.bearing_finite_cavitation.model(),
+                ..FiniteFilmSettings::default()
+            };
+            let ld = p.bearing_length_m / (2.0 * p.bearing_radius_m);
+            let table = FiniteFilmTable::shared(ld, settings).map_err(|e| match e {
+                crate::model::bearing::finite::ReynoldsError::Input(i) => i.renamed(
+                    "film.finite_cavitation",
+                    "parameters.bearing_finite_cavitation",
+                ),
+                other => InputError::invalid(
+                    "parameters.bearing_film_law",
+                    format!("finite film table: {other}"),
+                ),
+            })?;
+            Film::Finite(table)
+        }
+    })
 }
 
 /// Greatest common divisor (for the common period of the unbalances).
@@ -485,8 +561,8 @@ impl SecondOrderSystem<DOF> for BacklashGearPair {
             k,
             c,
         );
-        self.add_bearing_tangent(XP, YP, self.omega_p, q, v, k, c);
-        self.add_bearing_tangent(XG, YG, self.omega_g, q, v, k, c);
+        self.add_bearing_tangent(0, XP, YP, self.omega_p, q, v, k, c);
+        self.add_bearing_tangent(1, XG, YG, self.omega_g, q, v, k, c);
     }
 
     fn difference_scales(&self) -> ([f64; DOF], [f64; DOF]) {

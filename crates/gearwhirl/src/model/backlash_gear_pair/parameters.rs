@@ -33,6 +33,23 @@ impl RotationSense {
     }
 }
 
+/// Film force law of the gear pair's journal bearings (issue 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BearingFilmLaw {
+    /// The Capone short-bearing closed form (spec §4.2, default).
+    #[default]
+    ShortCapone,
+    /// Level 1: the short-bearing average Reynolds quadrature (roughness
+    /// `bearing_roughness_m` on the bush, Wu–Zheng contact factor, local turbulence
+    /// `bearing_turbulence`, no asperity contact unless `bearing_asperity_modulus_pa` > 0).
+    #[serde(rename = "level-1")]
+    Level1,
+    /// The finite-length Reynolds solver, tabulated over (ε, α), cavitation
+    /// `bearing_finite_cavitation`.
+    Finite,
+}
+
 /// Which wheel receives the input torque (the other carries the balanced load torque).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -141,6 +158,21 @@ pub struct GearPairParameters {
     pub viscosity_pa_s: f64,
     /// Identical bearings per shaft n_b (≥ 1), multiplying the film force.
     pub bearings_per_shaft: u32,
+    /// Film force law of the journal bearings (default `short-capone`).
+    pub bearing_film_law: BearingFilmLaw,
+    /// rms roughness of the bearing bush \[m\] (Level 1; 0: smooth).
+    pub bearing_roughness_m: f64,
+    /// Turbulence model of the film (Level 1; default laminar: `laminar`, `ng-pan`,
+    /// `constantinescu`, `hirs`).
+    pub bearing_turbulence: crate::config::TurbulenceName,
+    /// Oil density ρ \[kg/m³\] (Level 1: film Reynolds number ρωRh/μ).
+    pub oil_density_kg_m3: f64,
+    /// Composite modulus E′ of the asperity contact \[Pa\] (Level 1; 0: no contact; with
+    /// ηβσ = 0.05, σ/β = 0.001).
+    pub bearing_asperity_modulus_pa: f64,
+    /// Cavitation model of the finite film: `half-sommerfeld`, `swift-stieber` (default)
+    /// or `raimondi-boyd`.
+    pub bearing_finite_cavitation: crate::model::bearing::finite::study::CavitationName,
     /// Pinion bearing position shift s_x^p along e₁ \[m\].
     pub pinion_bearing_shift_x_m: f64,
     /// Pinion bearing position shift s_y^p along e₂ \[m\].
@@ -206,6 +238,13 @@ impl Default for GearPairParameters {
             bearing_clearance_m: 100.0e-6,
             viscosity_pa_s: 0.03,
             bearings_per_shaft: 2,
+            bearing_film_law: BearingFilmLaw::ShortCapone,
+            bearing_roughness_m: 0.0,
+            bearing_turbulence: crate::config::TurbulenceName::Laminar,
+            oil_density_kg_m3: 870.0,
+            bearing_asperity_modulus_pa: 0.0,
+            bearing_finite_cavitation:
+                crate::model::bearing::finite::study::CavitationName::SwiftStieber,
             pinion_bearing_shift_x_m: 0.0,
             pinion_bearing_shift_y_m: 0.0,
             gear_bearing_shift_x_m: 0.0,
@@ -306,6 +345,22 @@ impl GearPairParameters {
             )?;
         }
         require_count_at_least(&f("bearings_per_shaft"), self.bearings_per_shaft, 1)?;
+        require_non_negative(&f("bearing_roughness_m"), self.bearing_roughness_m)?;
+        require_positive(&f("oil_density_kg_m3"), self.oil_density_kg_m3)?;
+        require_non_negative(
+            &f("bearing_asperity_modulus_pa"),
+            self.bearing_asperity_modulus_pa,
+        )?;
+        if self.bearing_film_law == BearingFilmLaw::Finite
+            && self.bearing_finite_cavitation
+                == crate::model::bearing::finite::study::CavitationName::Jfo
+        {
+            return Err(InputError::invalid(
+                f("bearing_finite_cavitation"),
+                "`jfo` cannot be tabulated for the dynamics; use half-sommerfeld, \
+                 swift-stieber or raimondi-boyd",
+            ));
+        }
         for (n, v) in [
             ("mesh_damping_ratio", self.mesh_damping_ratio),
             ("gravity_m_s2", self.gravity_m_s2),
@@ -484,6 +539,36 @@ pub fn parameter_keys() -> &'static [(&'static str, &'static str, &'static str)]
             "bearings_per_shaft",
             "-",
             "identical bearings per shaft n_b (>= 1)",
+        ),
+        (
+            "bearing_film_law",
+            "short-capone|level-1|finite",
+            "film force law of the journal bearings",
+        ),
+        (
+            "bearing_roughness_m",
+            "m",
+            "rms roughness of the bush (level-1; 0 = smooth)",
+        ),
+        (
+            "bearing_turbulence",
+            "laminar|ng-pan|constantinescu|hirs",
+            "local turbulence of the film (level-1)",
+        ),
+        (
+            "oil_density_kg_m3",
+            "kg/m^3",
+            "oil density (level-1 Reynolds number)",
+        ),
+        (
+            "bearing_asperity_modulus_pa",
+            "Pa",
+            "Greenwood-Tripp composite modulus (level-1; 0 = no contact)",
+        ),
+        (
+            "bearing_finite_cavitation",
+            "half-sommerfeld|swift-stieber|raimondi-boyd",
+            "cavitation of the finite film",
         ),
         (
             "pinion_bearing_shift_x_m",

@@ -172,6 +172,30 @@ impl AverageShortFilm {
     }
 }
 
+impl AverageShortFilm {
+    /// The largest factor by which the local flow physics multiplies the smooth laminar
+    /// squeeze pressure over the film thicknesses H̃ ∈ [1 − ε, 1 + ε] of a journal at `eps`:
+    /// max A(H)·T(Re·H̃)/φ_z(H) over 17 samples (1 for a smooth laminar film). An estimate for
+    /// the choice of explicit sub-steps, not a bound used in the force.
+    pub fn max_flow_multiplier(&self, eps: f64) -> f64 {
+        let eps = eps.clamp(0.0, 0.999);
+        (0..=16)
+            .map(|k| {
+                let h = 1.0 - eps + 2.0 * eps * k as f64 / 16.0;
+                let t = self.turbulence.short_factor(self.reynolds * h);
+                match &self.mixed {
+                    None => t,
+                    Some(m) => {
+                        let hh = h / m.sigma_over_clearance;
+                        let (_, phi_z) = m.roughness.pressure_flow(hh);
+                        m.contact_factor.a(hh) * t / phi_z
+                    }
+                }
+            })
+            .fold(1.0, f64::max)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::short::capone_force;

@@ -1,0 +1,258 @@
+//! The film-force trait in the seed-000 dynamics (issue 8): every `model.film_law` builds,
+//! the monomorphised and the run-time models agree bit for bit, and the Level-1 and finite
+//! laws reduce to Level 0 in their limits at the level of the model's right-hand side.
+
+use gearwhirl::config::RawStudy;
+use gearwhirl::model::bearing::film::{CaponeShort, Film, FilmForceLaw};
+use gearwhirl::model::bearing::turbulence::{Turbulence, TurbulenceModel};
+use gearwhirl::model::bearing::FilmLaw;
+use gearwhirl::model::water_gear_rotor::{
+    FilmSettings, Options, Parameters, WaterGearRotor, STATES,
+};
+use gearwhirl::system::DynamicalSystem;
+
+/// A state near the spec §11 start with a displaced, moving journal (ε ≈ 0.45).
+fn state(m: &WaterGearRotor) -> [f64; STATES] {
+    let mut z = m.default_initial_state();
+    z[2] = 0.2; // x_j
+    z[3] = -0.5; // y_j
+    z[STATES / 2 + 2] = 0.05; // x_j'
+    z[STATES / 2 + 3] = -0.02; // y_j'
+    z
+}
+
+fn rhs<F: FilmForceLaw + Clone>(m: &WaterGearRotor<F>, z: &[f64; STATES]) -> [f64; STATES] {
+    let mut d = [0.0; STATES];
+    m.rhs(0.3, z, &mut d);
+    d
+}
+
+/// Relative difference of two right-hand sides over the journal accelerations (the states
+/// the film drives), floor 1e-9.
+fn journal_rel_err(a: &[f64; STATES], b: &[f64; STATES]) -> f64 {
+    let v = STATES / 2;
+    let (ax, ay) = (a[v + 2], a[v + 3]);
+    let (bx, by) = (b[v + 2], b[v + 3]);
+    (ax - bx).hypot(ay - by) / bx.hypot(by).max(1e-9)
+}
+
+/// Oracle: monomorphisation does not change the numbers. The model built over the law type
+/// `CaponeShort` (`WaterGearRotor<CaponeShort>`) and the run-time model (`Film::ShortCapone`,
+/// what the CLI runs) give the same right-hand side bit for bit at a moving state.
+#[test]
+fn monomorphised_and_runtime_models_agree_bit_for_bit() {
+    let (p, o) = (Parameters::default(), Options::default());
+    let run_time = WaterGearRotor::new(&p, &o, 1.3).unwrap();
+    assert_eq!(run_time.station().law(), &Film::ShortCapone);
+    let typed = WaterGearRotor::with_film(&p, &o, 1.3, CaponeShort).unwrap();
+    let z = state(&run_time);
+    let (a, b) = (rhs(&run_time, &z), rhs(&typed, &z));
+    for i in 0..STATES {
+        assert_eq!(a[i].to_bits(), b[i].to_bits(), "state {i}");
+    }
+}
+
+/// Oracle: spec §5.5 ("with φ = 1, A = 1 and T = 1 this reduces exactly to §5.2(a)"). A
+/// Level-1 model with a smooth laminar film at 4096 quadrature points has the right-hand side
+/// of the Level-0 Capone model with laminar flow, to 1e-4 relative on the journal
+/// accelerations (the quadrature error is ~2e-5 of the film force, which dominates them).
+/// With local Ng–Pan turbulence instead, the Level-1 model differs from the Level-0 model with
+/// the global factor T(Re) by more than 1 % at this ε ≈ 0.45 (the thin film is less
+/// turbulent) but by less than 30 % (T varies by (1 ± ε)^0.96 around the mean).
+#[test]
+fn level1_smooth_laminar_is_level0() {
+    let p = Parameters::default();
+    let laminar = Turbulence::new(TurbulenceModel::Laminar);
+    let level0 = Options {
+        turbulence: laminar,
+        ..Options::default()
+    };
+    let level1 = Options {
+        film_law: FilmLaw::Level1,
+        film: FilmSettings {
+            quadrature_points: 4096,
+            rough: None,
+            ..FilmSettings::default()
+        },
+        ..level0
+    };
+    let m0 = WaterGearRotor::new(&p, &level0, 1.3).unwrap();
+    let m1 = WaterGearRotor::new(&p, &level1, 1.3).unwrap();
+    assert_eq!(m1.station().law().name(), "level-1");
+    let z = state(&m0);
+    let e = journal_rel_err(&rhs(&m1, &z), &rhs(&m0, &z));
+    assert!(e < 1e-4, "smooth laminar Level 1 vs Level 0: {e}");
+
+    let turbulent0 = WaterGearRotor::new(&p, &Options::default(), 1.3).unwrap();
+    let turbulent1 = WaterGearRotor::new(
+        &p,
+        &Options {
+            turbulence: Turbulence::new(TurbulenceModel::NgPan),
+            ..level1
+        },
+        1.3,
+    )
+    .unwrap();
+    assert_eq!(
+        turbulent1.groups().turbulence_factor,
+        1.0,
+        "no global factor at Level 1"
+    );
+    assert!(turbulent0.groups().turbulence_factor > 1.0);
+    let e = journal_rel_err(&rhs(&turbulent1, &z), &rhs(&turbulent0, &z));
+    assert!((0.01..0.3).contains(&e), "local vs global turbulence: {e}");
+}
+
+/// Oracle: the short-bearing limit of the finite-length film in the dynamics. With
+/// L/D = 1/8 (spec default R, L shortened) and laminar flow, the tabulated Swift–Stieber
+/// film gives the journal accelerations of the Capone model within 5 % (the finite-length
+/// correction at L/D = 1/8, and the table's interpolation error of ~1 %).
+#[test]
+fn finite_film_short_limit_is_capone() {
+    let mut p = Parameters::default();
+    p.bearing_length_m = 0.25 * p.bearing_radius_m;
+    let laminar = Turbulence::new(TurbulenceModel::Laminar);
+    let capone = Options {
+        turbulence: laminar,
+        ..Options::default()
+    };
+    let mut finite = Options {
+        film_law: FilmLaw::Finite,
+        ..capone
+    };
+    finite.film.finite.n_circumferential = 72;
+    finite.film.finite.n_axial = 12;
+    finite.film.finite.table_eccentricities = 24;
+    finite.film.finite.table_directions = 48;
+    let m0 = WaterGearRotor::new(&p, &capone, 1.3).unwrap();
+    let mf = WaterGearRotor::new(&p, &finite, 1.3).unwrap();
+    assert_eq!(mf.station().law().name(), "finite");
+    let z = state(&m0);
+    let e = journal_rel_err(&rhs(&mf, &z), &rhs(&m0, &z));
+    assert!(e < 0.05, "finite L/D = 1/8 vs Capone: {e}");
+}
+
+/// Bad film settings are errors naming their `film.` key, at load, before anything runs.
+#[test]
+fn bad_film_settings_name_their_key() {
+    let cases = [
+        ("film.quadrature_points", "8"),
+        ("film.bush_peklenik", "20"),
+        ("film.composite_modulus_pa", "-1"),
+        ("film.finite_cavitation", "jfo"),
+        ("film.table_max_eccentricity", "1.2"),
+    ];
+    for (key, value) in cases {
+        let law = if key.contains("finite") || key.contains("table") {
+            "finite"
+        } else {
+            "level-1"
+        };
+        let raw = RawStudy::minimal()
+            .with_sets(&[
+                ("model.film_law".into(), law.into()),
+                (key.into(), value.into()),
+            ])
+            .unwrap();
+        let e = raw.validate().unwrap_err().to_string();
+        assert!(e.contains(key), "{key} = {value}: {e}");
+    }
+    let raw = RawStudy::minimal()
+        .with_sets(&[("film.roughness".into(), "1".into())])
+        .unwrap_err()
+        .to_string();
+    assert!(raw.contains("film.roughness"), "{raw}");
+}
+
+mod gear_pair {
+    use gearwhirl::config::TurbulenceName;
+    use gearwhirl::model::backlash_gear_pair::equilibrium::{
+        quasistatic_equilibrium, EquilibriumSettings,
+    };
+    use gearwhirl::model::backlash_gear_pair::parameters::{
+        BearingFilmLaw, GearPairParameters, OperatingPoint,
+    };
+    use gearwhirl::model::backlash_gear_pair::BacklashGearPair;
+    use gearwhirl::model::bearing::film::FilmForceLaw;
+
+    fn with(law: BearingFilmLaw) -> GearPairParameters {
+        GearPairParameters {
+            bearing_film_law: law,
+            bearing_turbulence: TurbulenceName::Laminar,
+            ..GearPairParameters::default()
+        }
+    }
+
+    /// Oracle: the seed-001 bearing law is selectable. A Level-1 film with a smooth bush and
+    /// laminar flow is the Capone law (spec §5.5 reduction) up to the 144-point midpoint
+    /// error (≤ 5e-3 of the force, the n⁻² error of the kinked integrand at ε ≈ 0.5), for
+    /// both journals (which turn at different speeds and in opposite senses), at a moving
+    /// state.
+    #[test]
+    fn level1_smooth_laminar_is_capone_on_both_journals() {
+        let op = OperatingPoint::default();
+        let capone = BacklashGearPair::new(&GearPairParameters::default(), &op).unwrap();
+        let level1 = BacklashGearPair::new(&with(BearingFilmLaw::Level1), &op).unwrap();
+        assert_eq!(level1.films()[0].name(), "level-1");
+        let c = 100e-6;
+        let q = [0.3 * c, -0.4 * c, 0.0, -0.2 * c, -0.45 * c, 0.0];
+        let v = [0.01, -0.02, 0.0, 0.015, 0.005, 0.0];
+        let (a, b) = (level1.bearing_forces(&q, &v), capone.bearing_forces(&q, &v));
+        for k in 0..2 {
+            let e = (a[k][0] - b[k][0]).hypot(a[k][1] - b[k][1]) / b[k][0].hypot(b[k][1]);
+            assert!(e < 5e-3, "journal {k}: {:?} vs {:?} ({e})", a[k], b[k]);
+        }
+    }
+
+    /// Oracle: the short-bearing theory over-predicts the film pressure of a finite bearing
+    /// (it ignores the circumferential pressure flow), so at the default L/D = 0.5 the
+    /// quasistatic equilibrium with the finite film sits at a larger eccentricity than with
+    /// Capone, for both journals, by less than 40 % (at L/D = 0.5 Ocvirk's S is within
+    /// ~20–30 % of the finite solution, reference-values §2). Newton converges with the
+    /// finite law's finite-difference Jacobian.
+    #[test]
+    fn finite_film_equilibrium_is_more_eccentric() {
+        let op = OperatingPoint::default();
+        let s = EquilibriumSettings::default();
+        let capone = BacklashGearPair::new(&GearPairParameters::default(), &op).unwrap();
+        let finite = BacklashGearPair::new(&with(BearingFilmLaw::Finite), &op).unwrap();
+        assert_eq!(finite.films()[1].name(), "finite");
+        let a = quasistatic_equilibrium(&capone, None, &s).unwrap();
+        let b = quasistatic_equilibrium(&finite, None, &s).unwrap();
+        for (name, ea, eb) in [
+            (
+                "pinion",
+                a.pinion.eccentricity_ratio,
+                b.pinion.eccentricity_ratio,
+            ),
+            ("gear", a.gear.eccentricity_ratio, b.gear.eccentricity_ratio),
+        ] {
+            eprintln!("{name}: Capone ε = {ea:.4}, finite ε = {eb:.4}");
+            assert!(eb > ea && eb < 1.4 * ea, "{name}: {ea} vs {eb}");
+        }
+    }
+
+    /// The gear pair's film keys are validated with their names.
+    #[test]
+    fn bad_bearing_film_keys_name_their_field() {
+        let p = GearPairParameters {
+            bearing_roughness_m: -1e-6,
+            ..with(BearingFilmLaw::Level1)
+        };
+        let e = p
+            .validate(&OperatingPoint::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("parameters.bearing_roughness_m"), "{e}");
+        let p = GearPairParameters {
+            bearing_finite_cavitation:
+                gearwhirl::model::bearing::finite::study::CavitationName::Jfo,
+            ..with(BearingFilmLaw::Finite)
+        };
+        let e = p
+            .validate(&OperatingPoint::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("parameters.bearing_finite_cavitation"), "{e}");
+    }
+}
