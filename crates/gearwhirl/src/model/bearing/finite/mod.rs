@@ -59,6 +59,8 @@
 
 pub mod coefficients;
 pub mod equilibrium;
+#[cfg(test)]
+mod published_tests;
 pub mod solver;
 pub mod study;
 pub mod table;
