@@ -117,7 +117,7 @@ const TOL_ATTITUDE_DEG: f64 = 0.5;
 const TOL_COEFF_ABS: f64 = 0.08;
 /// Coefficients, relative part (for the large damping terms, B_xx up to 14.7: the grid and
 /// S errors scale with the value); measured worst 0.075 = 2.4 % (B_yy, L/D = 0.5,
-/// S = 0.917: B_yy is 1.5–4 % above the table in every row, see docs/validation.md §2b).
+/// S = 0.917: B_yy is up to ~3 % above the table in 9 of 10 rows, docs/validation.md §2b).
 const TOL_COEFF_REL: f64 = 0.01;
 
 fn two_groove_bearing(l_over_d: f64, n_circumferential: usize) -> JournalBearing {
