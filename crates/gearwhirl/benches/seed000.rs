@@ -5,6 +5,10 @@
 //!   yardstick is the C program `shared/bench/seed000_c/seed000.c` (`scripts/bench-w1.sh`
 //!   runs both and prints the ratio).
 //! - `w1_point_substep`: the same point with the default sub-stepped RK4 (tolerance 1e-6).
+//! - `w1_point_plain_{level1,finite}`: the same plain point with the Level-1 film (spec §11
+//!   rough film, local Ng–Pan turbulence, asperity contact) and with the tabulated
+//!   finite-length film (the table is built once, outside the timing): the cost ratio to
+//!   `w1_point_plain` is the issue-8 "Level-1 point ≤ 10× Level-0 point" figure.
 //! - `sweep_8_points_{1,2}_threads`: a fresh-start sweep of 8 points (200 revolutions each),
 //!   on one and on two threads, for the parallel scaling.
 //!
@@ -16,6 +20,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use gearwhirl::analysis::bifurcation::{linspace, run_sweep, Continuation, SweepOptions};
 use gearwhirl::analysis::response::{run_response, ResponseSettings};
 use gearwhirl::integrate::rk4::Rk4Mode;
+use gearwhirl::model::bearing::FilmLaw;
 use gearwhirl::model::water_gear_rotor::{Options, Parameters, WaterGearRotor, STATES};
 use std::hint::black_box;
 
@@ -47,6 +52,23 @@ fn point(c: &mut Criterion) {
             black_box(r.section.points.last().copied())
         })
     });
+    for (name, law) in [
+        ("w1_point_plain_level1", FilmLaw::Level1),
+        ("w1_point_plain_finite", FilmLaw::Finite),
+    ] {
+        let o = Options {
+            film_law: law,
+            ..Options::default()
+        };
+        let m = WaterGearRotor::new(&Parameters::default(), &o, 1.0).unwrap();
+        g.sample_size(10);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let r = run_response(&m, m.default_initial_state(), &plain);
+                black_box(r.section.points.last().copied())
+            })
+        });
+    }
     g.finish();
 }
 
