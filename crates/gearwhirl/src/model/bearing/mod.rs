@@ -29,11 +29,13 @@
 //! - [`mixed`]: Patir–Cheng flow factors, contact factor, Greenwood–Tripp asperity contact.
 //! - [`lubricant`]: viscosity against temperature (Vogel law of water, exponential oil law).
 //! - [`average`]: the Level-1 film force (short-bearing average Reynolds quadrature).
+//! - [`bush`]: the elastic bush (Winkler and finite-element influence coefficients, film coupling).
 //! - [`finite`]: the finite-length Reynolds solver (static solutions, cavitation models,
 //!   coefficients, load-driven equilibria, design tables).
 //! - [`FilmLaw`]: selects one of the smooth laminar laws, in units of F_B.
 
 pub mod average;
+pub mod bush;
 pub mod finite;
 pub mod long;
 pub mod lubricant;
