@@ -24,9 +24,10 @@ pub struct AnnulusMesh {
 }
 
 impl Default for AnnulusMesh {
-    /// 2 elements per fluid cell, 6 through the thickness: within 0.2 % of the
-    /// mesh-converged column on the spec's nitrile bush at n = 144 (test
-    /// `circulant_column_converges_under_refinement`).
+    /// 2 elements per fluid cell, 6 through the thickness: on the spec's nitrile bush at
+    /// n = 144 the deformation under a smooth (Ocvirk) load is within 0.2 % of the (8, 24)
+    /// mesh and the uniform-load compliance within 1.2e-5; the near-field entries of the
+    /// column itself differ by 2.4 % (test `circulant_column_converges_under_refinement`).
     fn default() -> Self {
         Self {
             elements_per_cell: 2,
