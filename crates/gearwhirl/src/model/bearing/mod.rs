@@ -29,6 +29,7 @@
 //! - [`mixed`]: Patir–Cheng flow factors, contact factor, Greenwood–Tripp asperity contact.
 //! - [`lubricant`]: viscosity against temperature (Vogel law of water, exponential oil law).
 //! - [`average`]: the Level-1 film force (short-bearing average Reynolds quadrature).
+//! - [`bush`]: the elastic bush (Winkler and finite-element influence coefficients, film coupling).
 //! - [`finite`]: the finite-length Reynolds solver (static solutions, cavitation models,
 //!   coefficients, load-driven equilibria, design tables).
 //! - [`film`]: the film-force trait [`film::FilmForceLaw`] (signed speed, status,
@@ -38,6 +39,7 @@
 //! - [`FilmLaw`]: the study's choice of law.
 
 pub mod average;
+pub mod bush;
 pub mod film;
 pub mod finite;
 pub mod finite_film;
