@@ -2,13 +2,17 @@
 //! bearing with the Reynolds solver ([`crate::model::bearing::finite`]): the operating point
 //! (from an eccentricity or a load), the eight stiffness and damping coefficients, and
 //! optionally design curves over eccentricity and mid-plane pressure profiles for several L/D.
+//! With a rough film and asperity contact (`[film]`), the load balance is film + contact, and
+//! the profile, map and L/D sheet show the asperity contact pressure p_c next to the film
+//! pressure p̄ (the seed paper's Fig. 1 analogue). Design curves are always the smooth
+//! laminar Raimondi–Boyd-style table.
 
 use super::output::OutDir;
 use super::{Request, RunError};
 use crate::model::bearing::finite::study::{BearingStudy, PRESET};
 use crate::model::bearing::finite::{
     design_point, dynamic_coefficients, solve_equilibrium, BearingCoefficients, Cavitation,
-    DesignPoint, EquilibriumSettings, JournalBearing, JournalState, PerturbationSteps,
+    DesignPoint, EquilibriumSettings, FilmModel, JournalBearing, JournalState, PerturbationSteps,
     ReynoldsError, ReynoldsWorkspace, StaticSolution,
 };
 use gearwhirl_plot::{Figure, Panel, Series, Style};
@@ -73,6 +77,12 @@ fn solution_json(s: &StaticSolution, c: &BearingCoefficients, residual: Option<f
         "load_n": s.load_n,
         "load_angle_deg": s.load_angle_rad.to_degrees(),
         "force_n": s.force_n,
+        "film_load_n": s.film_load_n,
+        "film_force_n": s.film_force_n,
+        "contact_load_n": s.contact_load_n,
+        "contact_force_n": s.contact_force_n,
+        "max_contact_pressure_pa": s.max_contact_pressure_pa,
+        "load_balance": "force_n = film_force_n + contact_force_n (film + asperity contact); load_n and sommerfeld use it",
         "min_film_m": s.min_film_m,
         "min_film_angle_deg": s.min_film_angle_rad.to_degrees(),
         "max_pressure_pa": s.max_pressure_pa,
@@ -126,15 +136,25 @@ fn angle_from_hmax(state: &JournalState) -> impl Fn(f64) -> f64 {
 /// The mid-plane pressure of the workspace's last solve over the angle from h_max in the
 /// rotation sense: (angle \[deg\] in [0, 360), pressure \[Pa\]), sorted by angle.
 fn midplane_profile(ws: &ReynoldsWorkspace, state: &JournalState) -> Vec<(f64, f64)> {
+    midplane_of(ws, state, |i| ws.pressure_pa(i, 0))
+}
+
+/// The mid-plane asperity contact pressure of the last solve, as [`midplane_profile`].
+fn midplane_contact(ws: &ReynoldsWorkspace, state: &JournalState) -> Vec<(f64, f64)> {
+    midplane_of(ws, state, |i| ws.contact_pressure_pa(i, 0))
+}
+
+fn midplane_of(
+    ws: &ReynoldsWorkspace,
+    state: &JournalState,
+    value: impl Fn(usize) -> f64,
+) -> Vec<(f64, f64)> {
     let angle = angle_from_hmax(state);
     let mut pts: Vec<(f64, f64)> = ws
         .theta()
         .iter()
         .enumerate()
-        .map(|(i, th)| {
-            let from = angle(*th);
-            (from, ws.pressure_pa(i, 0))
-        })
+        .map(|(i, th)| (angle(*th), value(i)))
         .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     pts
@@ -147,9 +167,13 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     let bearing = study.bearing()?;
     let cavitation = study.bearing.cavitation.model();
     let mut ws = ReynoldsWorkspace::new(study.grid(), study.settings())?;
+    let film = study.film_model()?;
+    ws.set_film(film)?;
+    let contact = film.asperity.is_some();
     let (sol, state, residual) =
         operating_point(&mut ws, &study, &bearing, cavitation).map_err(solver_error)?;
     let profile = midplane_profile(&ws, &state);
+    let contact_profile = midplane_contact(&ws, &state);
     let pressure: Vec<Vec<f64>> = (0..ws.theta().len())
         .flat_map(|i| {
             let ws = &ws;
@@ -158,6 +182,7 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
                     ws.theta()[i].to_degrees(),
                     ws.zeta(j) * study.bearing.radius_m,
                     ws.pressure_pa(i, j),
+                    ws.contact_pressure_pa(i, j),
                 ]
             })
         })
@@ -167,6 +192,14 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
         &state,
         study.bearing.radius_m,
         study.bearing.length_to_diameter,
+        |i, j| ws.pressure_pa(i, j),
+    );
+    let contact_map = pressure_map(
+        &ws,
+        &state,
+        study.bearing.radius_m,
+        study.bearing.length_to_diameter,
+        |i, j| ws.contact_pressure_pa(i, j),
     );
     let coefficients = dynamic_coefficients(
         &mut ws,
@@ -182,6 +215,16 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     v["length_to_diameter"] = json!(study.bearing.length_to_diameter);
     v["speed_rpm"] = json!(study.bearing.speed_rpm);
     v["viscosity_pa_s"] = json!(study.viscosity_pa_s());
+    v["film"] = json!({
+        "roughness_m": study.film.roughness_m,
+        "peklenik": study.film.peklenik,
+        "rough_surface": study.film.rough_surface,
+        "contact_factor": study.film.contact_factor,
+        "turbulence": study.film.turbulence,
+        "transition_reynolds": study.film.transition_reynolds,
+        "asperity": study.film.asperity,
+        "density_kg_per_m3": study.lubricant.density_kg_per_m3,
+    });
     v["position"] = json!(state.position);
     v["grid"] = json!({
         "n_circumferential": study.grid.n_circumferential,
@@ -192,7 +235,11 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     let design = if study.design.eccentricities.is_empty() {
         Vec::new()
     } else {
-        design_curves(&mut ws, &study, cavitation)?
+        // The design table is the smooth laminar film (its bearing is a nominal one).
+        ws.set_film(FilmModel::smooth())?;
+        let d = design_curves(&mut ws, &study, cavitation)?;
+        ws.set_film(film)?;
+        d
     };
     if !design.is_empty() {
         v["design"] = json!(design
@@ -212,16 +259,24 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     for &ld in &study.profiles.length_to_diameter {
         let b = study.bearing_with(ld);
         let (s, st, _) = operating_point(&mut ws, &study, &b, cavitation).map_err(solver_error)?;
-        profiles.push((ld, s, midplane_profile(&ws, &st)));
+        profiles.push((
+            ld,
+            s,
+            midplane_profile(&ws, &st),
+            midplane_contact(&ws, &st),
+        ));
     }
     if !profiles.is_empty() {
         v["profiles"] = json!(profiles
             .iter()
-            .map(|(ld, s, _)| json!({
+            .map(|(ld, s, _, _)| json!({
                 "length_to_diameter": ld,
                 "eccentricity": s.eccentricity,
                 "attitude_deg": s.attitude_rad.to_degrees(),
                 "max_pressure_pa": s.max_pressure_pa,
+                "film_load_n": s.film_load_n,
+                "contact_load_n": s.contact_load_n,
+                "max_contact_pressure_pa": s.max_contact_pressure_pa,
             }))
             .collect::<Vec<_>>());
     }
@@ -231,13 +286,17 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
         let mut out = OutDir::create(dir)?;
         out.csv(
             "bearing-pressure.csv",
-            &["theta_deg", "z_m", "pressure_pa"],
+            &["theta_deg", "z_m", "pressure_pa", "contact_pressure_pa"],
             &pressure,
         )?;
-        let rows: Vec<Vec<f64>> = profile.iter().map(|&(a, p)| vec![a, p]).collect();
+        let rows: Vec<Vec<f64>> = profile
+            .iter()
+            .zip(&contact_profile)
+            .map(|(&(a, p), &(_, pc))| vec![a, p, pc])
+            .collect();
         out.csv(
             "bearing-midplane.csv",
-            &["angle_from_hmax_deg", "pressure_pa"],
+            &["angle_from_hmax_deg", "pressure_pa", "contact_pressure_pa"],
             &rows,
         )?;
         let title = format!(
@@ -251,15 +310,27 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
                 "given ε".into()
             }
         );
-        let panel = Panel::new(title, "angle from h_max / deg", "pressure / Pa")
-            .with_series(Series::line("p(θ, z = 0)", profile.clone()).with_color(0));
+        let mut panel = Panel::new(title, "angle from h_max / deg", "pressure / Pa")
+            .with_series(Series::line("film p̄(θ, z = 0)", profile.clone()).with_color(0));
+        if contact {
+            panel = panel.with_series(
+                Series::line("asperity contact p_c(θ, z = 0)", contact_profile.clone())
+                    .with_color(1),
+            );
+        }
         write_fig(
             &mut out,
             "bearing-midplane",
             &Figure::new(vec![panel], 1),
             &study,
         )?;
-        write_map(&mut out, &study, &map, &sol)?;
+        write_map(
+            &mut out,
+            &study,
+            &map,
+            contact.then_some(&contact_map[..]),
+            &sol,
+        )?;
         if !design.is_empty() {
             write_design(&mut out, &study, &design)?;
         }
@@ -293,6 +364,7 @@ fn pressure_map(
     state: &JournalState,
     radius_m: f64,
     length_to_diameter: f64,
+    value: impl Fn(usize, usize) -> f64,
 ) -> Vec<(f64, f64, f64)> {
     let angle = angle_from_hmax(state);
     let length = 2.0 * radius_m * length_to_diameter;
@@ -302,7 +374,7 @@ fn pressure_map(
         let a = angle(*th);
         for j in 0..n_axial {
             let z = ws.zeta(j) * radius_m / length;
-            let p = ws.pressure_pa(i, j);
+            let p = value(i, j);
             out.push((a, z, p));
             if j > 0 {
                 out.push((a, -z, p));
@@ -316,23 +388,53 @@ fn pressure_map(
 const MAP_BANDS: [(f64, usize); 6] = [(0.02, 7), (0.1, 4), (0.3, 5), (0.5, 2), (0.7, 3), (0.9, 1)];
 
 /// The film pressure over angle × axial position, drawn in bands of p/p_max (nodes below 2 %
-/// of the peak left blank).
+/// of the peak left blank); with asperity contact, a second panel shows p_c the same way.
 fn write_map(
     out: &mut OutDir,
     study: &BearingStudy,
     map: &[(f64, f64, f64)],
+    contact: Option<&[(f64, f64, f64)]>,
     sol: &StaticSolution,
 ) -> Result<(), RunError> {
+    let Some(film) = map_panel(
+        map,
+        format!("film p̄: p_max = {:.4e} Pa", sol.max_pressure_pa),
+        "p/p_max",
+    ) else {
+        return Ok(());
+    };
+    let mut panels = vec![film];
+    if let Some(c) = contact {
+        if let Some(p) = map_panel(
+            c,
+            format!(
+                "asperity contact p_c: max = {:.4e} Pa",
+                sol.max_contact_pressure_pa
+            ),
+            "p_c/p_c,max",
+        ) {
+            panels.push(p);
+        }
+    }
+    let columns = panels.len();
+    let mut fig = Figure::new(panels, columns);
+    fig.title = Some(format!(
+        "Pressure over the bearing surface: L/D = {}, ε = {:.3} ({})",
+        study.bearing.length_to_diameter,
+        sol.eccentricity,
+        study.bearing.cavitation.name()
+    ));
+    write_fig(out, "bearing-map", &fig, study)
+}
+
+/// One banded map panel (None when the field is 0 everywhere).
+fn map_panel(map: &[(f64, f64, f64)], title: String, what: &str) -> Option<Panel> {
     use gearwhirl_plot::Marker;
     let peak = map.iter().map(|m| m.2).fold(0.0, f64::max);
     if peak <= 0.0 {
-        return Ok(());
+        return None;
     }
-    let mut panel = Panel::new(
-        format!("p_max = {:.4e} Pa", sol.max_pressure_pa),
-        "angle from h_max / deg",
-        "axial position z / L",
-    );
+    let mut panel = Panel::new(title, "angle from h_max / deg", "axial position z / L");
     for (k, &(lo, color)) in MAP_BANDS.iter().enumerate() {
         let hi = MAP_BANDS.get(k + 1).map(|b| b.0).unwrap_or(f64::INFINITY);
         let pts: Vec<(f64, f64)> = map
@@ -344,20 +446,13 @@ fn write_map(
             .map(|m| (m.0, m.1))
             .collect();
         panel = panel.with_series(
-            Series::points(format!("p/p_max ≥ {lo}"), pts)
+            Series::points(format!("{what} ≥ {lo}"), pts)
                 .with_color(color)
                 .with_marker(Marker::Square(4)),
         );
     }
     panel.x_range = Some((0.0, 360.0));
-    let mut fig = Figure::new(vec![panel], 1);
-    fig.title = Some(format!(
-        "Film pressure over the bearing surface: L/D = {}, ε = {:.3} ({})",
-        study.bearing.length_to_diameter,
-        sol.eccentricity,
-        study.bearing.cavitation.name()
-    ));
-    write_fig(out, "bearing-map", &fig, study)
+    Some(panel)
 }
 
 /// The design table over the study's eccentricities × L/D.
@@ -438,8 +533,9 @@ fn write_design(
     write_fig(out, "bearing-design", &fig, study)
 }
 
-/// One pressure profile: L/D, its solution and (angle from h_max \[deg\], pressure \[Pa\]).
-type Profile = (f64, StaticSolution, Vec<(f64, f64)>);
+/// One pressure profile: L/D, its solution, (angle from h_max \[deg\], film pressure \[Pa\])
+/// and (angle, asperity contact pressure \[Pa\]).
+type Profile = (f64, StaticSolution, Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 fn write_profiles(
     out: &mut OutDir,
@@ -447,25 +543,40 @@ fn write_profiles(
     profiles: &[Profile],
 ) -> Result<(), RunError> {
     let mut rows = Vec::new();
-    let mut panel = Panel::new("", "angle from h_max / deg", "mid-plane film pressure / Pa");
-    for (k, (ld, s, pts)) in profiles.iter().enumerate() {
-        for &(a, p) in pts {
-            rows.push(vec![*ld, a, p]);
+    let contact = profiles.iter().any(|p| p.1.contact_load_n > 0.0);
+    let mut panel = Panel::new(
+        "",
+        "angle from h_max / deg",
+        "mid-plane film pressure p̄ / Pa",
+    );
+    let mut cpanel = Panel::new(
+        "",
+        "angle from h_max / deg",
+        "mid-plane asperity contact pressure p_c / Pa",
+    );
+    for (k, (ld, s, pts, cpts)) in profiles.iter().enumerate() {
+        for (&(a, p), &(_, pc)) in pts.iter().zip(cpts) {
+            rows.push(vec![*ld, a, p, pc]);
         }
-        panel = panel.with_series(
-            Series::line(
-                format!("L/D = {ld} (ε = {:.3})", s.eccentricity),
-                pts.clone(),
-            )
-            .with_color(k),
-        );
+        let label = format!("L/D = {ld} (ε = {:.3})", s.eccentricity);
+        panel = panel.with_series(Series::line(label.clone(), pts.clone()).with_color(k));
+        cpanel = cpanel.with_series(Series::line(label, cpts.clone()).with_color(k));
     }
     out.csv(
         "bearing-profiles.csv",
-        &["length_to_diameter", "angle_from_hmax_deg", "pressure_pa"],
+        &[
+            "length_to_diameter",
+            "angle_from_hmax_deg",
+            "pressure_pa",
+            "contact_pressure_pa",
+        ],
         &rows,
     )?;
-    let mut fig = Figure::new(vec![panel], 1);
+    let mut fig = if contact {
+        Figure::new(vec![panel, cpanel], 1)
+    } else {
+        Figure::new(vec![panel], 1)
+    };
     fig.title = Some(if study.bearing.load_n > 0.0 {
         format!(
             "Film pressure for several L/D at W = {} N, {} rpm ({})",
@@ -486,7 +597,8 @@ fn write_profiles(
 /// `gearwhirl keys --preset journal-bearing`.
 pub fn keys() -> Result<(), RunError> {
     emit!("# Every key of a journal-bearing study file, with its default value (SI units in the key names).");
-    emit!("# Optional: lubricant.temperature_c (water, Vogel law) replaces viscosity_pa_s; [[bearing.grooves]] center_deg, width_deg, length_fraction, supply_pressure_pa.");
+    emit!("# Optional: lubricant.temperature_c (water, Vogel law) replaces viscosity_pa_s; [[bearing.grooves]] center_deg, width_deg, length_fraction, supply_pressure_pa; film.transition_reynolds (laminar below this local Re_h).");
+    emit!("# [film]: rough_surface = bush | journal | both; contact_factor = wu-zheng | mean-gap; turbulence = laminar | ng-pan | constantinescu | hirs.");
     emit!("{}", BearingStudy::keys().trim_end_matches('\n'));
     Ok(())
 }

@@ -59,6 +59,9 @@
 
 pub mod coefficients;
 pub mod equilibrium;
+pub mod film;
+#[cfg(test)]
+mod rough_tests;
 pub mod solver;
 pub mod study;
 pub mod table;
@@ -70,6 +73,7 @@ pub use equilibrium::{
     newton_equilibrium, solve_equilibrium, ClosedFormFilm, Equilibrium, EquilibriumSettings,
     FilmForce, FiniteFilm,
 };
+pub use film::FilmModel;
 pub use solver::{ReynoldsWorkspace, StaticSolution};
 pub use table::{design_point, DesignPoint};
 

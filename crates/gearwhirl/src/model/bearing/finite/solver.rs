@@ -1,6 +1,7 @@
 //! The Reynolds workspace: grid, coefficients, the separable direct solver, projected SOR and
 //! the static outputs. Equations and conventions are in the [module docs](super).
 
+use super::film::{FilmKernel, FilmModel};
 use super::{
     angle_distance, grid_stretch, Cavitation, GridSpec, JournalBearing, JournalState,
     ReynoldsError, SolverSettings,
@@ -21,10 +22,23 @@ const FIXED: u8 = 1;
 pub struct StaticSolution {
     /// Cavitation model used.
     pub cavitation: Cavitation,
-    /// Film force on the journal [F_x, F_y], N (bearing frame).
+    /// Total force on the journal, film + asperity contact, [F_x, F_y], N (bearing frame):
+    /// the force the load balance (Newton equilibrium), the coefficients and the Sommerfeld
+    /// number use. Equal to [`StaticSolution::film_force_n`] without asperity contact.
     pub force_n: [f64; 2],
-    /// Load carried, W = |F|, N.
+    /// Load carried, W = |F| of the total force, N.
     pub load_n: f64,
+    /// Film (hydrodynamic) force on the journal, N (bearing frame).
+    pub film_force_n: [f64; 2],
+    /// Load carried by the film, |film force|, N.
+    pub film_load_n: f64,
+    /// Asperity contact force on the journal, −∫∫ p_c (cos Θ, sin Θ) R dΘ dz, N (bearing
+    /// frame); zero without asperity contact.
+    pub contact_force_n: [f64; 2],
+    /// Load carried by asperity contact, |contact force|, N.
+    pub contact_load_n: f64,
+    /// Largest nodal asperity contact pressure, Pa (0 without contact).
+    pub max_contact_pressure_pa: f64,
     /// Direction of the load the film carries (W = −F), rad in the bearing frame.
     pub load_angle_rad: f64,
     /// Attitude angle between the load line and the line of centres, rad, measured in the
@@ -53,7 +67,10 @@ pub struct StaticSolution {
     /// Friction force on the journal surface, opposing its motion, N (≥ 0 for ω ≠ 0):
     /// Couette shear μ|U|/h over the **whole** film (cavitated region counted as full film,
     /// the Petroff convention of the Raimondi–Boyd and Ocvirk friction variables) plus the
-    /// Poiseuille part (h/2)∂p/∂x of the pressurised film.
+    /// Poiseuille part (h/2)∂p/∂x of the pressurised film. With a rough or turbulent
+    /// [`FilmModel`] the Couette shear is (μ|U|/h)(1 + φ_fs)(1 + 0.0012 Re_h^0.94 when
+    /// turbulent) and the Poiseuille part φ_fp(h/2)∂p/∂x (Patir–Cheng 1979, φ_f = 1); the
+    /// asperity friction is not included.
     pub friction_force_n: f64,
     /// Friction torque on the journal, N·m (sign opposite to ω).
     pub friction_torque_n_m: f64,
@@ -102,6 +119,24 @@ pub struct ReynoldsWorkspace {
     ca: Vec<f64>,
     rhs: Vec<f64>,
     inv_d: Vec<f64>,
+    /// Per-node coefficients (east, west, north, south, rhs, 1/diag; index as `p`), used
+    /// when the film depends on (Θ, z) (a deformation field is set).
+    nce: Vec<f64>,
+    ncw: Vec<f64>,
+    ncn: Vec<f64>,
+    ncs: Vec<f64>,
+    nrhs: Vec<f64>,
+    ninv_d: Vec<f64>,
+    /// Whether the last setup used the per-node coefficients.
+    per_node: bool,
+    /// The film model and its kernel of the last solve.
+    film: FilmModel,
+    kernel: FilmKernel,
+    /// Additive film deformation δ, m (index as `p`), and whether it is in use.
+    deform: Vec<f64>,
+    has_deform: bool,
+    /// Asperity contact pressure of the last solve, Pa (index as `p`).
+    pc: Vec<f64>,
     /// Mass-conserving (JFO) terms per i: H_e/ΔΘc, H_w/ΔΘc, 2∂H/∂τ; and ω/ω_ref.
     he_dc: Vec<f64>,
     hw_dc: Vec<f64>,
@@ -131,6 +166,8 @@ pub struct ReynoldsWorkspace {
     dzeta: f64,
     beta: f64,
     theta_min: f64,
+    /// 1/C of the last solve, 1/m.
+    inv_c: f64,
 }
 
 impl ReynoldsWorkspace {
@@ -173,6 +210,18 @@ impl ReynoldsWorkspace {
             he_dc: vec![0.0; n],
             hw_dc: vec![0.0; n],
             hdot2: vec![0.0; n],
+            nce: vec![0.0; n * m],
+            ncw: vec![0.0; n * m],
+            ncn: vec![0.0; n * m],
+            ncs: vec![0.0; n * m],
+            nrhs: vec![0.0; n * m],
+            ninv_d: vec![0.0; n * m],
+            per_node: false,
+            film: FilmModel::smooth(),
+            kernel: FilmKernel::new(&FilmModel::smooth(), 1.0, 1.0, 1.0, 0.0),
+            deform: vec![0.0; n * m],
+            has_deform: false,
+            pc: vec![0.0; n * m],
             spin: 0.0,
             fill: vec![1.0; n * m],
             p: vec![0.0; n * m],
@@ -192,6 +241,7 @@ impl ReynoldsWorkspace {
             dzeta: 0.0,
             beta: 0.0,
             theta_min: 0.0,
+            inv_c: 0.0,
         })
     }
 
@@ -210,6 +260,86 @@ impl ReynoldsWorkspace {
         settings.validate()?;
         self.settings = settings;
         Ok(())
+    }
+
+    /// The film model.
+    pub fn film(&self) -> FilmModel {
+        self.film
+    }
+
+    /// Replaces the film model (validated); the next solve uses it.
+    pub fn set_film(&mut self, film: FilmModel) -> Result<(), InputError> {
+        film.validate()?;
+        self.film = film;
+        self.valid = false;
+        Ok(())
+    }
+
+    /// Sets an additive film deformation δ(Θᵢ, ζⱼ) \[m\] (the elastic-bush hook:
+    /// h = C·H_rigid + δ, positive opening the film), indexed like
+    /// [`ReynoldsWorkspace::pressure`] (i·n_axial + j for j < n_axial; the edge node takes
+    /// the value of j = n_axial − 1). The nodes are those of the solve, so Θᵢ follows the
+    /// journal position ([`ReynoldsWorkspace::theta`]). Every value must be finite; the
+    /// length must be n_circumferential·n_axial. No allocation.
+    pub fn set_deformation(&mut self, delta_m: &[f64]) -> Result<(), InputError> {
+        let len = self.grid.n_circumferential * self.grid.n_axial;
+        if delta_m.len() != len {
+            return Err(InputError::range(
+                "deformation.len",
+                delta_m.len(),
+                format!("= n_circumferential · n_axial = {len}"),
+            ));
+        }
+        if let Some(k) = delta_m.iter().position(|v| !v.is_finite()) {
+            return Err(InputError::range(
+                format!("deformation[{k}]"),
+                delta_m[k],
+                "a finite number (m)",
+            ));
+        }
+        self.deform.copy_from_slice(delta_m);
+        self.has_deform = true;
+        self.valid = false;
+        Ok(())
+    }
+
+    /// Removes the deformation field (a rigid bush again).
+    pub fn clear_deformation(&mut self) {
+        self.has_deform = false;
+        self.deform.fill(0.0);
+        self.valid = false;
+    }
+
+    /// The deformation field in use, m (index as [`ReynoldsWorkspace::pressure`]).
+    pub fn deformation(&self) -> Option<&[f64]> {
+        self.has_deform.then_some(&self.deform[..])
+    }
+
+    /// Asperity contact pressure p_c of the last solve, Pa, index i·n_axial + j (j <
+    /// n_axial) as [`ReynoldsWorkspace::pressure`]; all 0 without asperity contact.
+    pub fn contact_pressure(&self) -> &[f64] {
+        &self.pc
+    }
+
+    /// Contact pressure at node (i, j) of the last solve, Pa (j = n_axial: the edge node).
+    pub fn contact_pressure_pa(&self, i: usize, j: usize) -> f64 {
+        let m = self.grid.n_axial;
+        if j >= m {
+            self.kernel
+                .contact_pressure_pa(self.h[i] + self.delta_c(i, m - 1))
+        } else {
+            self.pc[i * m + j]
+        }
+    }
+
+    /// δ/C at node (i, j < n_axial) of the last solve (0 without deformation).
+    #[inline]
+    fn delta_c(&self, i: usize, j: usize) -> f64 {
+        if self.has_deform {
+            self.deform[i * self.grid.n_axial + j] * self.inv_c
+        } else {
+            0.0
+        }
     }
 
     /// Forgets the last solution (the next iterative solve starts cold).
@@ -275,10 +405,19 @@ impl ReynoldsWorkspace {
     ) -> Result<StaticSolution, ReynoldsError> {
         bearing.validate()?;
         state.validate()?;
-        self.setup(bearing, state, cavitation);
+        if cavitation == Cavitation::Jfo && (self.film.roughness.is_some() || self.has_deform) {
+            return Err(InputError::invalid(
+                "bearing.cavitation",
+                "the mass-conserving (jfo) model supports a smooth, rigid film only (turbulence \
+                 allowed): use half-sommerfeld, swift-stieber or raimondi-boyd with roughness \
+                 or a deformation field",
+            )
+            .into());
+        }
+        self.setup(bearing, state, cavitation)?;
         let (iterations, residual) = match cavitation {
             Cavitation::HalfSommerfeld => {
-                if self.any_fixed {
+                if self.any_fixed || self.per_node {
                     self.init_guess(false);
                     self.impose_fixed(bearing, cavitation);
                     let r = self.sor(false);
@@ -315,11 +454,18 @@ impl ReynoldsWorkspace {
             }
         };
         self.valid = true;
+        self.contact_field();
         Ok(self.outputs(bearing, state, cavitation, iterations, residual))
     }
 
-    /// Grid, film, coefficients and node kinds for one solve.
-    fn setup(&mut self, bearing: &JournalBearing, state: &JournalState, cavitation: Cavitation) {
+    /// Grid, film, coefficients and node kinds for one solve. Errors if a deformation field
+    /// closes the film (h ≤ 0 at a node or face).
+    fn setup(
+        &mut self,
+        bearing: &JournalBearing,
+        state: &JournalState,
+        cavitation: Cavitation,
+    ) -> Result<(), InputError> {
         let (n, m) = (self.grid.n_circumferential, self.grid.n_axial);
         let [x, y] = state.position;
         let eps = x.hypot(y);
@@ -355,6 +501,17 @@ impl ReynoldsWorkspace {
         let map = |xi: f64| t0 + xi - beta * xi.sin();
         let film = |t: f64| 1.0 - x * t.cos() - y * t.sin();
         let inv_dz2 = 1.0 / (self.dzeta * self.dzeta);
+        self.inv_c = 1.0 / c;
+        self.kernel = FilmKernel::new(
+            &self.film,
+            bearing.radius_m,
+            c,
+            bearing.viscosity_pa_s,
+            omega,
+        );
+        let kern = self.kernel;
+        self.per_node = self.has_deform;
+        let mut hmin_def = f64::INFINITY;
         for i in 0..n {
             let xi = dxi * i as f64;
             let t = map(xi);
@@ -368,15 +525,59 @@ impl ReynoldsWorkspace {
             let (tm, tp) = (map(xi - dxi), map(xi + dxi));
             let (hw, he) = (film(tw), film(te));
             let dc = te - tw;
-            let ce = he * he * he / ((tp - t) * dc);
-            let cw = hw * hw * hw / ((t - tm) * dc);
-            let ca = hi * hi * hi * inv_dz2;
+            let hdot = -(hx * cs + hy * sn);
+            let (ce, cw, ca);
+            if kern.smooth {
+                ce = he * he * he / ((tp - t) * dc);
+                cw = hw * hw * hw / ((t - tm) * dc);
+                ca = hi * hi * hi * inv_dz2;
+                self.rhs[i] = s * (he - hw) / dc + 2.0 * hdot;
+            } else {
+                ce = kern.kx(he) / ((tp - t) * dc);
+                cw = kern.kx(hw) / ((t - tm) * dc);
+                ca = kern.kz(hi) * inv_dz2;
+                self.rhs[i] =
+                    s * (kern.content(he) - kern.content(hw)) / dc + 2.0 * kern.squeeze(hi) * hdot;
+            }
             self.ce[i] = ce;
             self.cw[i] = cw;
             self.ca[i] = ca;
             self.inv_d[i] = 1.0 / (ce + cw + 2.0 * ca);
-            let hdot = -(hx * cs + hy * sn);
-            self.rhs[i] = s * (he - hw) / dc + 2.0 * hdot;
+            if self.per_node {
+                // Film at (i, j) and at its faces: rigid film + δ/C, the face value of δ the
+                // mean of the two nodes (the edge node repeats j = m − 1).
+                let inv_c = self.inv_c;
+                let ie = if i + 1 == n { 0 } else { i + 1 };
+                let iw = if i == 0 { n - 1 } else { i - 1 };
+                let (ae, aw) = (1.0 / ((tp - t) * dc), 1.0 / ((t - tm) * dc));
+                for j in 0..m {
+                    let k = i * m + j;
+                    let d = self.deform[k] * inv_c;
+                    let dn = self.deform[i * m + (j + 1).min(m - 1)] * inv_c;
+                    let ds = if j == 0 {
+                        dn
+                    } else {
+                        self.deform[k - 1] * inv_c
+                    };
+                    let de = self.deform[ie * m + j] * inv_c;
+                    let dw = self.deform[iw * m + j] * inv_c;
+                    let h0 = hi + d;
+                    let hfe = he + 0.5 * (d + de);
+                    let hfw = hw + 0.5 * (d + dw);
+                    let hfn = hi + 0.5 * (d + dn);
+                    let hfs = hi + 0.5 * (d + ds);
+                    hmin_def = hmin_def.min(h0.min(hfe).min(hfw).min(hfn).min(hfs));
+                    let (nce, ncw) = (kern.kx(hfe) * ae, kern.kx(hfw) * aw);
+                    let (ncn, ncs) = (kern.kz(hfn) * inv_dz2, kern.kz(hfs) * inv_dz2);
+                    self.nce[k] = nce;
+                    self.ncw[k] = ncw;
+                    self.ncn[k] = ncn;
+                    self.ncs[k] = ncs;
+                    self.ninv_d[k] = 1.0 / (nce + ncw + ncn + ncs);
+                    self.nrhs[k] = s * (kern.content(hfe) - kern.content(hfw)) / dc
+                        + 2.0 * kern.squeeze(h0) * hdot;
+                }
+            }
             self.he_dc[i] = he / dc;
             self.hw_dc[i] = hw / dc;
             self.hdot2[i] = 2.0 * hdot;
@@ -399,6 +600,14 @@ impl ReynoldsWorkspace {
         if !bearing.grooves.is_empty() {
             self.any_fixed = true;
         }
+        if self.per_node && hmin_def.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return Err(InputError::range(
+                "deformation",
+                hmin_def * c,
+                "a film h = C·H + δ > 0 everywhere (the deformation closes the film)",
+            ));
+        }
+        Ok(())
     }
 
     /// Writes the groove and Raimondi–Boyd values into `p` for the fixed nodes, and marks
@@ -549,11 +758,15 @@ impl ReynoldsWorkspace {
             let check = (it + 1) % RESIDUAL_EVERY == 0 || it + 1 == max_it;
             let mut acc = (0.0f64, 0.0f64);
             for colour in 0..2 {
-                let r = match (project, check) {
-                    (true, true) => self.half_sweep::<true, true>(colour, omega),
-                    (true, false) => self.half_sweep::<true, false>(colour, omega),
-                    (false, true) => self.half_sweep::<false, true>(colour, omega),
-                    (false, false) => self.half_sweep::<false, false>(colour, omega),
+                let r = match (project, check, self.per_node) {
+                    (true, true, false) => self.half_sweep::<true, true>(colour, omega),
+                    (true, false, false) => self.half_sweep::<true, false>(colour, omega),
+                    (false, true, false) => self.half_sweep::<false, true>(colour, omega),
+                    (false, false, false) => self.half_sweep::<false, false>(colour, omega),
+                    (true, true, true) => self.half_sweep_node::<true, true>(colour, omega),
+                    (true, false, true) => self.half_sweep_node::<true, false>(colour, omega),
+                    (false, true, true) => self.half_sweep_node::<false, true>(colour, omega),
+                    (false, false, true) => self.half_sweep_node::<false, false>(colour, omega),
                 };
                 acc = (acc.0.max(r.0), acc.1.max(r.1));
             }
@@ -614,6 +827,63 @@ impl ReynoldsWorkspace {
                 let pn = if j + 1 < m { cur[j + 1] } else { 0.0 };
                 let ps = if j > 0 { cur[j - 1] } else { cur[1] };
                 let g = (ce * east[j] + cw * west[j] + ca * (pn + ps) - f) * inv_d;
+                let old = cur[j];
+                if CHECK {
+                    let target = if PROJECT { g.max(0.0) } else { g };
+                    rmax = rmax.max((target - old).abs());
+                    pmax = pmax.max(old.abs());
+                }
+                let mut new = old + omega * (g - old);
+                if PROJECT {
+                    new = new.max(0.0);
+                }
+                cur[j] = new;
+                j += 2;
+            }
+        }
+        (rmax, pmax)
+    }
+
+    /// [`Self::half_sweep`] with per-node coefficients (a film that depends on (Θ, z)): the
+    /// north and south faces have their own conductances (at j = 0 the south face is the
+    /// mirror of the north one, so its coefficient is stored equal to it).
+    #[inline(never)]
+    fn half_sweep_node<const PROJECT: bool, const CHECK: bool>(
+        &mut self,
+        colour: usize,
+        omega: f64,
+    ) -> (f64, f64) {
+        let (n, m) = (self.grid.n_circumferential, self.grid.n_axial);
+        let (mut rmax, mut pmax) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            let (before, rest) = self.p.split_at_mut(i * m);
+            let (cur, after) = rest.split_at_mut(m);
+            let east: &[f64] = if i + 1 < n { &after[..m] } else { &before[..m] };
+            let west: &[f64] = if i > 0 {
+                &before[(i - 1) * m..i * m]
+            } else {
+                &after[(n - 2) * m..(n - 1) * m]
+            };
+            let r = i * m..(i + 1) * m;
+            let kind = &self.kind[r.clone()];
+            let (ce, cw, cn, cs) = (
+                &self.nce[r.clone()],
+                &self.ncw[r.clone()],
+                &self.ncn[r.clone()],
+                &self.ncs[r.clone()],
+            );
+            let (f, inv_d) = (&self.nrhs[r.clone()], &self.ninv_d[r]);
+            let fixed_col = self.col_fixed[i];
+            let mut j = (colour + i) % 2;
+            while j < m {
+                if fixed_col && kind[j] != FREE {
+                    j += 2;
+                    continue;
+                }
+                let pn = if j + 1 < m { cur[j + 1] } else { 0.0 };
+                let ps = if j > 0 { cur[j - 1] } else { cur[1] };
+                let g =
+                    (ce[j] * east[j] + cw[j] * west[j] + cn[j] * pn + cs[j] * ps - f[j]) * inv_d[j];
                 let old = cur[j];
                 if CHECK {
                     let target = if PROJECT { g.max(0.0) } else { g };
@@ -728,6 +998,21 @@ impl ReynoldsWorkspace {
         &self.fill
     }
 
+    /// The asperity contact pressure p_c at every stored node (Pa), from the local film.
+    fn contact_field(&mut self) {
+        let m = self.grid.n_axial;
+        if !self.kernel.has_contact() {
+            self.pc.fill(0.0);
+            return;
+        }
+        for i in 0..self.grid.n_circumferential {
+            for j in 0..m {
+                let h = self.h[i] + self.delta_c(i, j);
+                self.pc[i * m + j] = self.kernel.contact_pressure_pa(h);
+            }
+        }
+    }
+
     /// Static outputs from the current pressure field.
     fn outputs(
         &self,
@@ -758,6 +1043,10 @@ impl ReynoldsWorkspace {
         let (mut pmax, mut imax, mut jmax) = (0.0f64, 0usize, 0usize);
         let mut side = 0.0;
         let mut couette = 0.0;
+        let kern = self.kernel;
+        let general = !kern.smooth || self.per_node;
+        let contact = kern.has_contact();
+        let (mut cfx, mut cfy, mut cmax) = (0.0, 0.0, 0.0f64);
         for i in 0..n {
             let (sn, cs) = self.theta[i].sin_cos();
             let row = &self.p[i * m..(i + 1) * m];
@@ -773,10 +1062,46 @@ impl ReynoldsWorkspace {
             let w = self.weight[i];
             fx += pz * cs * w;
             fy += pz * sn * w;
-            fp += pz * self.dh[i] * w;
             mx += row[0] * cs * w;
             my += row[0] * sn * w;
             let dpdz = (row[m - 2] - 4.0 * row[m - 1]) / (2.0 * dz);
+            if general {
+                // Node films (edge node: δ of j = m − 1), factors of the film model.
+                let hj = |j: usize| self.h[i] + self.delta_c(i, j.min(m - 1));
+                let mut pzf = 0.0;
+                let mut tz = 0.0;
+                let mut cz = [0.0; 2];
+                for j in 0..=m {
+                    let h = hj(j);
+                    let wt = if j == 0 || j == m { 0.5 * dz } else { dz };
+                    if j < m {
+                        pzf += row[j] * wz(j) * kern.poiseuille_shear(h);
+                    }
+                    let theta = if cavitation == Cavitation::Jfo && j < m {
+                        self.fill[i * m + j]
+                    } else {
+                        1.0
+                    };
+                    tz += wt * theta * kern.couette_shear(h) / h;
+                    if contact {
+                        let pc = if j < m {
+                            self.pc[i * m + j]
+                        } else {
+                            kern.contact_pressure_pa(h)
+                        };
+                        cmax = cmax.max(pc);
+                        cz[0] += wt * pc * cs;
+                        cz[1] += wt * pc * sn;
+                    }
+                }
+                fp += pzf * self.dh[i] * w;
+                side += w * kern.kz(hj(m)) * dpdz;
+                couette += w * tz / (dz * m as f64);
+                cfx += cz[0] * w;
+                cfy += cz[1] * w;
+                continue;
+            }
+            fp += pz * self.dh[i] * w;
             let h3 = self.h[i] * self.h[i] * self.h[i];
             side += w * h3 * dpdz;
             if cavitation == Cavitation::Jfo {
@@ -792,7 +1117,16 @@ impl ReynoldsWorkspace {
             }
         }
         let area = 2.0 * ps * r * r;
-        let force = [-area * fx, -area * fy];
+        let film_force = [-area * fx, -area * fy];
+        let contact_force = [-2.0 * r * r * cfx, -2.0 * r * r * cfy];
+        let force = if contact {
+            [
+                film_force[0] + contact_force[0],
+                film_force[1] + contact_force[1],
+            ]
+        } else {
+            film_force
+        };
         let load = force[0].hypot(force[1]);
         let load_angle = (-force[1]).atan2(-force[0]);
         // Attitude: angle from the load to the displacement in the rotation sense.
@@ -842,9 +1176,24 @@ impl ReynoldsWorkspace {
         let c1 = (h1 + h2) / (h1 * h2);
         let c2 = -h1 / (h2 * (h1 + h2));
         let mut grad_int = 0.0;
+        // General film: Σ wz·(φ_x g_x H̃³)·∂P/∂Θ and Σ (trapezoid, edge included)·content.
+        let (mut grad_gen, mut content_gen) = (0.0, 0.0);
         for j in 0..m {
             let g = c0 * self.p[ih * m + j] + c1 * self.p[i1 * m + j] + c2 * self.p[i2 * m + j];
             grad_int += g * wz(j);
+            if general {
+                let h = self.h[ih] + self.delta_c(ih, j);
+                let theta = if cavitation == Cavitation::Jfo {
+                    self.fill[ih * m + j]
+                } else {
+                    1.0
+                };
+                grad_gen += g * wz(j) * kern.kx(h);
+                content_gen += wz(j) * theta * kern.content(h);
+            }
+        }
+        if general {
+            content_gen += 0.5 * dz * kern.content(self.h[ih] + self.delta_c(ih, m - 1));
         }
         let hh = self.h[ih];
         // Couette part carries the film content (θ = 1 except for Jfo in a cavitated zone).
@@ -857,11 +1206,14 @@ impl ReynoldsWorkspace {
         } else {
             1.0
         };
-        let q_inlet = sgn
-            * 0.5
-            * r
-            * c
-            * (omega * hh * content * l - omega_ref * hh * hh * hh * 2.0 * r * grad_int);
+        let q_inlet = if general {
+            sgn * 0.5 * r * c * 2.0 * r * (omega * content_gen - omega_ref * grad_gen)
+        } else {
+            sgn * 0.5
+                * r
+                * c
+                * (omega * hh * content * l - omega_ref * hh * hh * hh * 2.0 * r * grad_int)
+        };
         let q_side = -c * r * r * omega_ref * side;
         let flow_variable = if n_rps > 0.0 {
             q_inlet / (r * c * n_rps * l)
@@ -892,6 +1244,11 @@ impl ReynoldsWorkspace {
             cavitation,
             force_n: force,
             load_n: load,
+            film_force_n: film_force,
+            film_load_n: film_force[0].hypot(film_force[1]),
+            contact_force_n: contact_force,
+            contact_load_n: contact_force[0].hypot(contact_force[1]),
+            max_contact_pressure_pa: cmax,
             load_angle_rad: load_angle,
             attitude_rad: attitude,
             sommerfeld,

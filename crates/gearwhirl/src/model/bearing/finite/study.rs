@@ -20,6 +20,18 @@
 //! supply_pressure_pa = 0.0
 //! [lubricant]
 //! viscosity_pa_s = 1e-3         # or temperature_c (water, Vogel law)
+//! density_kg_per_m3 = 998.0     # used by the turbulence factors
+//! [film]                        # optional: rough, turbulent film with asperity contact
+//! roughness_m = 0.0             # combined rms roughness σ; 0: smooth film
+//! peklenik = 1.0                # γ of the rough surface, [1/9, 9]
+//! rough_surface = "bush"        # bush | journal | both (equal rms on each)
+//! contact_factor = "wu-zheng"   # wu-zheng | mean-gap
+//! turbulence = "laminar"        # laminar | ng-pan | constantinescu | hirs (local Re_h)
+//! transition_reynolds = 924.0   # optional: laminar below this Re_h
+//! asperity = false              # Greenwood–Tripp contact (needs roughness_m > 0)
+//! eta_beta_sigma = 0.05         # ηβσ
+//! sigma_over_beta = 0.001       # σ/β
+//! composite_modulus_pa = 2e7    # E′, 1/E′ = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂
 //! [grid]
 //! n_circumferential = 180       # nodes over 360°
 //! n_axial = 20                  # intervals over the half length
@@ -34,9 +46,12 @@
 //! length_to_diameter = [0.4, 0.8, 1.2, 1.6, 2.0]
 //! ```
 
+use super::film::FilmModel;
 use super::{AxialGroove, Cavitation, GridSpec, JournalBearing, SolverSettings};
 use crate::config::{lookup, parse_set_value, set_path, toml_error, FigureFormat, RawOutput};
 use crate::error::InputError;
+use crate::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
+use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use serde::{Deserialize, Serialize};
 
 /// The preset name.
@@ -147,6 +162,8 @@ pub struct LubricantKeys {
     /// Water temperature \[°C\]: the viscosity from the Vogel law of water.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub temperature_c: Option<f64>,
+    /// Density ρ \[kg/m³\] (the local Reynolds number of the turbulence factors).
+    pub density_kg_per_m3: f64,
 }
 
 impl Default for LubricantKeys {
@@ -154,6 +171,82 @@ impl Default for LubricantKeys {
         LubricantKeys {
             viscosity_pa_s: 1e-3,
             temperature_c: None,
+            density_kg_per_m3: super::film::WATER_DENSITY_KG_PER_M3,
+        }
+    }
+}
+
+/// Which surface carries the roughness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RoughSurface {
+    /// The stationary bush (smooth journal): φ_s = −Φ_s(H, γ) (spec §5.5 \[REC\]).
+    #[default]
+    Bush,
+    /// The moving journal (smooth bush): φ_s = +Φ_s(H, γ).
+    Journal,
+    /// Both, with equal rms σ/√2 and the same γ: φ_s = 0.
+    Both,
+}
+
+/// Turbulence model names of a study file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum TurbulenceName {
+    /// Laminar flow (k = 12), the default.
+    #[default]
+    Laminar,
+    /// [`TurbulenceModel::NgPan`].
+    NgPan,
+    /// [`TurbulenceModel::Constantinescu`].
+    Constantinescu,
+    /// [`TurbulenceModel::Hirs`].
+    Hirs,
+}
+
+/// `[film]`: the film model of the average Reynolds equation (defaults: smooth, laminar, no
+/// contact).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FilmKeys {
+    /// Combined rms roughness σ \[m\]; 0: smooth film.
+    pub roughness_m: f64,
+    /// Peklenik number γ of the rough surface(s), in [1/9, 9].
+    pub peklenik: f64,
+    /// Which surface is rough.
+    pub rough_surface: RoughSurface,
+    /// The contact factor φ_c.
+    pub contact_factor: ContactFactor,
+    /// Local turbulence (factors at Re_h = ρ|ω|R h/μ).
+    pub turbulence: TurbulenceName,
+    /// Laminar flow below this local Reynolds number (e.g. Taylor's 41.3√(R/C)); absent: the
+    /// model at every Re_h.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transition_reynolds: Option<f64>,
+    /// Greenwood–Tripp asperity contact (needs `roughness_m` > 0).
+    pub asperity: bool,
+    /// Roughness parameter ηβσ of the asperity model.
+    pub eta_beta_sigma: f64,
+    /// Slope parameter σ/β of the asperity model.
+    pub sigma_over_beta: f64,
+    /// Composite modulus E′ \[Pa\], 1/E′ = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂ (Greenwood–Tripp's
+    /// convention, not doubled).
+    pub composite_modulus_pa: f64,
+}
+
+impl Default for FilmKeys {
+    fn default() -> Self {
+        FilmKeys {
+            roughness_m: 0.0,
+            peklenik: 1.0,
+            rough_surface: RoughSurface::Bush,
+            contact_factor: ContactFactor::WuZheng,
+            turbulence: TurbulenceName::Laminar,
+            transition_reynolds: None,
+            asperity: false,
+            eta_beta_sigma: 0.05,
+            sigma_over_beta: 0.001,
+            composite_modulus_pa: 2e7,
         }
     }
 }
@@ -233,6 +326,9 @@ pub struct BearingStudy {
     /// The lubricant.
     #[serde(default)]
     pub lubricant: LubricantKeys,
+    /// The film model (roughness, turbulence, asperity contact).
+    #[serde(default)]
+    pub film: FilmKeys,
     /// The grid.
     #[serde(default)]
     pub grid: GridKeys,
@@ -257,6 +353,7 @@ impl Default for BearingStudy {
             title: None,
             bearing: BearingKeys::default(),
             lubricant: LubricantKeys::default(),
+            film: FilmKeys::default(),
             grid: GridKeys::default(),
             solver: SolverKeys::default(),
             design: DesignKeys::default(),
@@ -267,7 +364,11 @@ impl Default for BearingStudy {
 }
 
 /// Optional keys `--set` may add although the defaults leave them out.
-const OPTIONAL_KEYS: [&str; 2] = ["title", "lubricant.temperature_c"];
+const OPTIONAL_KEYS: [&str; 3] = [
+    "title",
+    "lubricant.temperature_c",
+    "film.transition_reynolds",
+];
 
 impl BearingStudy {
     /// Parses (or takes the defaults), applies `--set`s (existing keys only) and validates.
@@ -331,6 +432,16 @@ impl BearingStudy {
         self.bearing()?
             .validate()
             .map_err(|e| rename(e, "bearing."))?;
+        self.film_model()?;
+        if (self.film.roughness_m > 0.0 || self.film.asperity)
+            && self.bearing.cavitation == CavitationName::Jfo
+        {
+            return Err(InputError::invalid(
+                "bearing.cavitation",
+                "jfo supports a smooth film only: use half-sommerfeld, swift-stieber or \
+                 raimondi-boyd with film.roughness_m > 0",
+            ));
+        }
         self.grid().validate()?;
         self.settings().validate()?;
         for (k, e) in self.design.eccentricities.iter().enumerate() {
@@ -369,6 +480,101 @@ impl BearingStudy {
             Some(t) => crate::model::bearing::lubricant::vogel_water_viscosity_pa_s(t),
             None => self.lubricant.viscosity_pa_s,
         }
+    }
+
+    /// The film model of `[film]` and `lubricant.density_kg_per_m3`, validated (errors name
+    /// the key).
+    pub fn film_model(&self) -> Result<FilmModel, InputError> {
+        use crate::error::{require_non_negative, require_positive};
+        let f = &self.film;
+        require_non_negative("film.roughness_m", f.roughness_m)?;
+        require_positive(
+            "lubricant.density_kg_per_m3",
+            self.lubricant.density_kg_per_m3,
+        )?;
+        let roughness = if f.roughness_m > 0.0 {
+            let (sj, sb) = match f.rough_surface {
+                RoughSurface::Bush => (0.0, f.roughness_m),
+                RoughSurface::Journal => (f.roughness_m, 0.0),
+                RoughSurface::Both => {
+                    let s = f.roughness_m / std::f64::consts::SQRT_2;
+                    (s, s)
+                }
+            };
+            Some(
+                Roughness::new(sj, sb, f.peklenik, f.peklenik).map_err(|e| match e {
+                    InputError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    } => InputError::OutOfRange {
+                        field: if field.contains("peklenik") {
+                            "film.peklenik".into()
+                        } else {
+                            "film.roughness_m".into()
+                        },
+                        value,
+                        allowed,
+                    },
+                    other => other,
+                })?,
+            )
+        } else {
+            None
+        };
+        let model = match f.turbulence {
+            TurbulenceName::Laminar => None,
+            TurbulenceName::NgPan => Some(TurbulenceModel::NgPan),
+            TurbulenceName::Constantinescu => Some(TurbulenceModel::Constantinescu),
+            TurbulenceName::Hirs => Some(TurbulenceModel::Hirs),
+        };
+        if let Some(re_c) = f.transition_reynolds {
+            require_positive("film.transition_reynolds", re_c)?;
+            if model.is_none() {
+                return Err(InputError::invalid(
+                    "film.transition_reynolds",
+                    "needs film.turbulence other than laminar",
+                ));
+            }
+        }
+        let turbulence = model.map(|m| Turbulence {
+            model: m,
+            laminar_below_transition: f.transition_reynolds,
+        });
+        let asperity = if f.asperity {
+            if roughness.is_none() {
+                return Err(InputError::invalid(
+                    "film.asperity",
+                    "asperity contact needs film.roughness_m > 0",
+                ));
+            }
+            let a =
+                AsperityContact::new(f.eta_beta_sigma, f.sigma_over_beta, f.composite_modulus_pa)
+                    .map_err(|e| match e {
+                    InputError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                    } => InputError::OutOfRange {
+                        field: field.replace("roughness.", "film."),
+                        value,
+                        allowed,
+                    },
+                    other => other,
+                })?;
+            Some(a)
+        } else {
+            None
+        };
+        let film = FilmModel {
+            roughness,
+            contact_factor: f.contact_factor,
+            turbulence,
+            density_kg_per_m3: self.lubricant.density_kg_per_m3,
+            asperity,
+        };
+        film.validate()?;
+        Ok(film)
     }
 
     /// The bearing at L/D = `length_to_diameter`.
