@@ -84,10 +84,12 @@ fn json_keys_and_a_raimondi_boyd_row() {
     assert!((v["min_film_m"].as_f64().unwrap() - c * 0.4).abs() < 1e-12);
 }
 
-/// A load-driven equilibrium: the film carries the applied 500 N to the Newton tolerance
-/// (|F + W|/|W| ≤ 1e-6), the journal sits in the lower half of the clearance and leads the
-/// load in the rotation sense (positive attitude); the example study writes its data and
-/// figures, with one profile per L/D, eccentricity falling as L/D grows.
+/// A load-driven equilibrium on the example (a rough stiff-polymer bush with asperity
+/// contact): film + contact carry the applied 2000 N to the Newton tolerance
+/// (|F_film + F_contact + W|/|W| ≤ 1e-6, checked from the JSON forces to 2e-6), the journal
+/// sits in the lower half of the clearance and leads the load in the rotation sense (positive
+/// attitude); contact carries part of the load at every L/D; the example study writes its data
+/// and figures, with one profile per L/D, eccentricity falling as L/D grows.
 #[test]
 fn load_driven_equilibrium_and_the_example() {
     let out = tmp("example");
@@ -99,7 +101,18 @@ fn load_driven_equilibrium_and_the_example() {
         out.to_str().unwrap(),
     ]));
     assert!(v["equilibrium_residual"].as_f64().unwrap() <= 1e-6);
-    assert!((v["load_n"].as_f64().unwrap() - 500.0).abs() < 1e-3);
+    assert!((v["load_n"].as_f64().unwrap() - 2000.0).abs() < 4e-3);
+    let f = |k: &str, c: usize| v[k][c].as_f64().unwrap();
+    let balance = (f("film_force_n", 0) + f("contact_force_n", 0))
+        .hypot(f("film_force_n", 1) + f("contact_force_n", 1) - 2000.0)
+        / 2000.0;
+    assert!(balance <= 2e-6, "{balance}");
+    assert!(v["contact_load_n"].as_f64().unwrap() > 1.0);
+    assert!(v["max_contact_pressure_pa"].as_f64().unwrap() > 0.0);
+    assert!(v["film_load_n"].as_f64().unwrap() < 2000.0);
+    for p in v["profiles"].as_array().unwrap() {
+        assert!(p["contact_load_n"].as_f64().unwrap() > 0.0, "{p}");
+    }
     assert!(v["position"][1].as_f64().unwrap() < 0.0);
     assert!(v["attitude_deg"].as_f64().unwrap() > 0.0);
     let eps: Vec<f64> = v["profiles"]
@@ -121,7 +134,73 @@ fn load_driven_equilibrium_and_the_example() {
     ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }
+    let csv = std::fs::read_to_string(out.join("bearing-profiles.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains("contact_pressure_pa"));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The default film is smooth and laminar: no contact, film load = load (exactly, the same
+/// force), and the keys exist; a rough film without contact changes the load at the same ε
+/// (the flow factors act) but carries no contact load.
+#[test]
+fn smooth_default_and_rough_film_keys() {
+    let v = json_of(&run(&["bearing", "--json"]));
+    assert_eq!(v["contact_load_n"].as_f64(), Some(0.0));
+    assert_eq!(v["max_contact_pressure_pa"].as_f64(), Some(0.0));
+    assert_eq!(v["film_load_n"].as_f64(), v["load_n"].as_f64());
+    let r = json_of(&run(&[
+        "bearing",
+        "--set",
+        "film.roughness_m=2e-5",
+        "--set",
+        "film.turbulence=hirs",
+        "--set",
+        "film.transition_reynolds=500",
+        "--json",
+    ]));
+    assert_eq!(r["contact_load_n"].as_f64(), Some(0.0));
+    let (a, b) = (v["load_n"].as_f64().unwrap(), r["load_n"].as_f64().unwrap());
+    assert!((a / b - 1.0).abs() > 1e-3, "{a} vs {b}");
+}
+
+/// Bad film input exits 2 and names the key: an unknown model name, an unknown surface, a
+/// Peklenik number outside the tables, contact without roughness, a transition without
+/// turbulence, a zero density, an unknown `[film]` key, the mass-conserving model with
+/// roughness.
+#[test]
+fn bad_film_input_names_the_key() {
+    for (sets, field) in [
+        (vec!["film.turbulence=fast"], "film.turbulence"),
+        (vec!["film.rough_surface=top"], "film.rough_surface"),
+        (
+            vec!["film.roughness_m=1e-5", "film.peklenik=20"],
+            "film.peklenik",
+        ),
+        (vec!["film.asperity=true"], "film.asperity"),
+        (
+            vec!["film.transition_reynolds=900"],
+            "film.transition_reynolds",
+        ),
+        (
+            vec!["lubricant.density_kg_per_m3=0"],
+            "lubricant.density_kg_per_m3",
+        ),
+        (vec!["film.no_such_key=1"], "film.no_such_key"),
+        (
+            vec!["film.roughness_m=1e-5", "bearing.cavitation=jfo"],
+            "bearing.cavitation",
+        ),
+    ] {
+        let mut args = vec!["bearing"];
+        for s in &sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(field), "{sets:?}: {err}");
+    }
 }
 
 /// Bad input exits 2, names the key and writes nothing: ε ≥ 1, L/D ≤ 0, C ≤ 0, zero speed,

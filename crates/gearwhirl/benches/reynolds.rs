@@ -15,6 +15,12 @@
 //! - `design_table_6x4_raimondi_boyd`: 6 eccentricities × 4 L/D (¼, ½, 1, 2) on 180 × 40,
 //!   each L/D swept in ε with warm starts.
 //!
+//! - `static_180x40_rough_swift_stieber_cold`: the same bearing and state with a rough film
+//!   (σ = 2.5 µm on the bush, σ/C = 0.1, γ = 1, Wu–Zheng), local Ng–Pan turbulence
+//!   (ρ = 998 kg/m³) and Greenwood–Tripp contact (E′ = 0.5 GPa): per-column coefficients.
+//! - `static_180x40_rough_deformed_swift_stieber_cold`: the same with a deformation field
+//!   (per-node coefficients).
+//!
 //! Run: `cargo bench -p gearwhirl --bench reynolds`.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented public function.
@@ -22,8 +28,11 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearwhirl::model::bearing::finite::{
     design_point, dynamic_coefficients, solve_equilibrium, Cavitation, EquilibriumSettings,
-    GridSpec, JournalBearing, JournalState, PerturbationSteps, ReynoldsWorkspace, SolverSettings,
+    FilmModel, GridSpec, JournalBearing, JournalState, PerturbationSteps, ReynoldsWorkspace,
+    SolverSettings,
 };
+use gearwhirl::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
+use gearwhirl::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use std::hint::black_box;
 
 const OMEGA: f64 = 300.0;
@@ -73,6 +82,35 @@ fn benches(c: &mut Criterion) {
             bn.iter(|| {
                 ws.invalidate();
                 black_box(ws.solve(&b, black_box(&st), cav).unwrap())
+            })
+        });
+    }
+    let rough = FilmModel {
+        roughness: Some(Roughness::new(0.0, 2.5e-6, 1.0, 1.0).unwrap()),
+        contact_factor: ContactFactor::WuZheng,
+        turbulence: Some(Turbulence::new(TurbulenceModel::NgPan)),
+        density_kg_per_m3: 998.0,
+        asperity: Some(AsperityContact::new(0.05, 0.001, 5e8).unwrap()),
+    };
+    let delta: Vec<f64> = (0..180 * 40)
+        .map(|k| 1e-6 * ((k / 40) as f64 * 0.1).sin())
+        .collect();
+    for (name, deformed) in [
+        ("static_180x40_rough_swift_stieber_cold", false),
+        ("static_180x40_rough_deformed_swift_stieber_cold", true),
+    ] {
+        let mut ws = workspace(180, 40);
+        ws.set_film(rough).unwrap();
+        if deformed {
+            ws.set_deformation(&delta).unwrap();
+        }
+        group.bench_function(name, |bn| {
+            bn.iter(|| {
+                ws.invalidate();
+                black_box(
+                    ws.solve(&b, black_box(&st), Cavitation::SwiftStieber)
+                        .unwrap(),
+                )
             })
         });
     }

@@ -118,6 +118,32 @@ impl FilmModel {
     }
 }
 
+/// The Patir–Cheng (1979) Couette shear-stress factor φ_f(H) of a Gaussian rough film, with
+/// z = H/3 and ε* = 1/300: for z ≤ 1,
+/// φ_f = (35/32) z [(1 − z²)³ ln(300(z + 1)) + (−55 + z(132 + z(345 + z(−160 + z(−405 +
+/// z(60 + 147z))))))/60]; for z > 1,
+/// φ_f = (35/32) z [(1 − z²)³ ln((z + 1)/(z − 1)) + (z/15)(66 + z²(30z² − 80))]; both give
+/// 16/15·35/32 at z = 1, and φ_f → 1 for large H (1 beyond H = 30, where the second form
+/// loses digits to cancellation). H is clamped at 0.5 like the other fits.
+pub fn couette_shear_factor(h: f64) -> f64 {
+    let z = h.max(H_MIN) / 3.0;
+    if z >= 10.0 {
+        return 1.0;
+    }
+    let a = 1.0 - z * z;
+    let a3 = a * a * a;
+    if z <= 1.0 {
+        let poly = -55.0
+            + z * (132.0 + z * (345.0 + z * (-160.0 + z * (-405.0 + z * (60.0 + 147.0 * z)))));
+        35.0 / 32.0 * z * (a3 * (300.0 * (z + 1.0)).ln() + poly / 60.0)
+    } else {
+        let z2 = z * z;
+        35.0 / 32.0
+            * z
+            * (a3 * ((z + 1.0) / (z - 1.0)).ln() + z / 15.0 * (66.0 + z2 * (30.0 * z2 - 80.0)))
+    }
+}
+
 /// Couette shear factor of turbulent flow, τ = (μU/h)(1 + 0.0012 Re_h^0.94) (spec §5.4).
 #[inline]
 fn turbulent_couette(re_h: f64) -> f64 {
@@ -226,14 +252,15 @@ impl FilmKernel {
         }
     }
 
-    /// Couette shear factor of the friction: (1 + φ_fs(H))·(turbulent Couette factor), with
-    /// φ_fs = (V_r1 − V_r2)·(Patir–Cheng fit) and the Patir–Cheng φ_f taken as 1 (its smooth
-    /// value; the fit of φ_f is not in the spec's tables).
+    /// Couette shear factor of the friction on the journal: (φ_f(H) + φ_fs(H))·(turbulent
+    /// Couette factor), with [`couette_shear_factor`] φ_f and φ_fs = (V_r1 − V_r2)·(Patir–Cheng
+    /// fit) ([`Roughness::shear_stress`]); 1·(turbulent factor) for a smooth film.
     #[inline]
     pub fn couette_shear(&self, h: f64) -> f64 {
         let mut f = 1.0;
         if let Some(r) = &self.rough {
-            f += r.shear_stress(h * self.c_over_sigma);
+            let hh = h * self.c_over_sigma;
+            f = couette_shear_factor(hh) + r.shear_stress(hh);
         }
         if let Some(t) = &self.turb {
             if t.effective_model(self.re * h) != TurbulenceModel::Laminar {

@@ -49,9 +49,22 @@
 //! - `Jfo`: mass-conserving (Elrod–Adams film content θ), Gauss–Seidel with an upwinded
 //!   Couette flux.
 //!
+//! # Rough, turbulent and deformable film ([`film`])
+//! A [`FilmModel`] set on the workspace ([`ReynoldsWorkspace::set_film`]) turns the equation
+//! into the average Reynolds equation of spec §5.5 with local turbulence (§5.4): pressure flow
+//! factors φ_x g_x, φ_z g_z multiply H³, the Couette term becomes s∂Θ(φ_c H + (σ/C)φ_s) and the
+//! squeeze term 2A(H)∂H/∂τ, all evaluated at the cell faces from the face film (flux form,
+//! conservative). Greenwood–Tripp asperity contact p_c(Θ, z) adds to the film force
+//! ([`StaticSolution::contact_force_n`]); the total is [`StaticSolution::force_n`]. An additive
+//! deformation δ(Θᵢ, ζⱼ) ([`ReynoldsWorkspace::set_deformation`], the elastic-bush hook) makes
+//! h = C·H + δ depend on (Θ, z): the coefficients are then per node (SOR only); otherwise they
+//! stay per column and the direct half-Sommerfeld solver is kept. The smooth default is the
+//! original solver bit for bit.
+//!
 //! # Contents
 //! - [`solver`] — [`ReynoldsWorkspace`] (allocated once per grid; a solve allocates nothing)
 //!   and [`StaticSolution`].
+//! - [`film`] — [`FilmModel`]: roughness, contact factor, turbulence, asperity contact.
 //! - [`coefficients`] — the eight stiffness and damping coefficients.
 //! - [`equilibrium`] — load-driven Newton equilibrium ([`equilibrium::FilmForce`] is generic,
 //!   so the same Newton runs on closed-form laws).

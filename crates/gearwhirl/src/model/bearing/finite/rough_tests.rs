@@ -466,3 +466,23 @@ fn bad_film_input_names_the_field() {
     let e = ws.solve(&b, &st, Cavitation::Jfo).unwrap_err().to_string();
     assert!(e.contains("bearing.cavitation"), "{e}");
 }
+
+/// Oracle: the closed form itself. The two branches of the Patir–Cheng φ_f meet at H = 3
+/// (z = 1) with the value (35/32)(16/15) = 7/6 (1e-9 on either side), φ_f tends to 1 at
+/// large H (within 1 % at H = 29.9, then exactly 1), and φ_f + φ_fs of a rough bush on a
+/// smooth journal stays positive over 0.5 ≤ H ≤ 7 (the Couette shear never reverses).
+#[test]
+fn couette_shear_factor_branches_and_limits() {
+    use super::film::couette_shear_factor;
+    let want = 35.0 / 32.0 * 16.0 / 15.0;
+    assert!((couette_shear_factor(3.0) - want).abs() < 1e-12);
+    assert!((couette_shear_factor(3.0 + 1e-9) - want).abs() < 1e-6);
+    assert!((couette_shear_factor(29.9) - 1.0).abs() < 0.01);
+    assert_eq!(couette_shear_factor(40.0), 1.0);
+    let r = Roughness::new(0.0, 1e-6, 1.0, 1.0).unwrap();
+    for k in 0..=65 {
+        let h = 0.5 + 0.1 * k as f64;
+        let f = couette_shear_factor(h) + r.shear_stress(h);
+        assert!(f > 0.0, "H = {h}: {f}");
+    }
+}

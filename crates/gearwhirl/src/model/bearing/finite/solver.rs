@@ -68,9 +68,10 @@ pub struct StaticSolution {
     /// Couette shear μ|U|/h over the **whole** film (cavitated region counted as full film,
     /// the Petroff convention of the Raimondi–Boyd and Ocvirk friction variables) plus the
     /// Poiseuille part (h/2)∂p/∂x of the pressurised film. With a rough or turbulent
-    /// [`FilmModel`] the Couette shear is (μ|U|/h)(1 + φ_fs)(1 + 0.0012 Re_h^0.94 when
-    /// turbulent) and the Poiseuille part φ_fp(h/2)∂p/∂x (Patir–Cheng 1979, φ_f = 1); the
-    /// asperity friction is not included.
+    /// [`FilmModel`] the Couette shear is (μ|U|/h)(φ_f + φ_fs)(1 + 0.0012 Re_h^0.94 when
+    /// turbulent) and the Poiseuille part φ_fp(h/2)∂p/∂x (Patir–Cheng 1979,
+    /// [`super::film::couette_shear_factor`]); the asperity (boundary) friction is not
+    /// included.
     pub friction_force_n: f64,
     /// Friction torque on the journal, N·m (sign opposite to ω).
     pub friction_torque_n_m: f64,

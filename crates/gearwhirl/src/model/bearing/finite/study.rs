@@ -378,7 +378,7 @@ impl BearingStudy {
         sets: &[(String, String)],
     ) -> Result<Self, InputError> {
         let study: BearingStudy = match text {
-            Some(t) => toml::from_str(t).map_err(|e| toml_error(source, e))?,
+            Some(t) => parse(t, source)?,
             None => BearingStudy::default(),
         };
         let mut v = toml::Value::try_from(&study).map_err(|e| toml_error("study", e))?;
@@ -392,7 +392,7 @@ impl BearingStudy {
             set_path(&mut v, key, parse_set_value(value))?;
         }
         let text = toml::to_string(&v).map_err(|e| toml_error("study", e))?;
-        let study: BearingStudy = toml::from_str(&text).map_err(|e| toml_error("--set", e))?;
+        let study: BearingStudy = parse(&text, "--set")?;
         study.validate()?;
         Ok(study)
     }
@@ -635,6 +635,36 @@ impl BearingStudy {
     pub fn keys() -> String {
         toml::to_string(&BearingStudy::default()).unwrap_or_default()
     }
+}
+
+/// Parses a study, naming the dotted key of a bad value (e.g. an unknown model name) when the
+/// parser points at one.
+fn parse(text: &str, source: &str) -> Result<BearingStudy, InputError> {
+    toml::from_str(text).map_err(|e| match e.span().and_then(|s| key_at(text, s.start)) {
+        Some(key) => toml_error(&format!("{source}: {key}"), e.message()),
+        None => toml_error(source, e),
+    })
+}
+
+/// The dotted key whose value starts at byte `offset` of `text`: the last `[table]` header
+/// before it and the key of its line (`None` when the line holds no `key = value`).
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let head = text.get(..offset)?;
+    let line_start = head.rfind('\n').map(|k| k + 1).unwrap_or(0);
+    let key = head[line_start..].split_once('=')?.0.trim();
+    if key.is_empty() {
+        return None;
+    }
+    let table = head[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 /// Prefixes the field of a geometry error with the study table.
