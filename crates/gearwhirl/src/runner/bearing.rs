@@ -311,7 +311,7 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
             }
         );
         let mut panel = Panel::new(title, "angle from h_max / deg", "pressure / Pa")
-            .with_series(Series::line("film p̄(θ, z = 0)", profile.clone()).with_color(0));
+            .with_series(Series::line("film p(θ, z = 0)", profile.clone()).with_color(0));
         if contact {
             panel = panel.with_series(
                 Series::line("asperity contact p_c(θ, z = 0)", contact_profile.clone())
@@ -398,7 +398,7 @@ fn write_map(
 ) -> Result<(), RunError> {
     let Some(film) = map_panel(
         map,
-        format!("film p̄: p_max = {:.4e} Pa", sol.max_pressure_pa),
+        format!("film p: p_max = {:.4e} Pa", sol.max_pressure_pa),
         "p/p_max",
     ) else {
         return Ok(());
@@ -547,7 +547,7 @@ fn write_profiles(
     let mut panel = Panel::new(
         "",
         "angle from h_max / deg",
-        "mid-plane film pressure p̄ / Pa",
+        "mid-plane film pressure p / Pa",
     );
     let mut cpanel = Panel::new(
         "",
@@ -577,16 +577,21 @@ fn write_profiles(
     } else {
         Figure::new(vec![panel], 1)
     };
+    let what = if contact {
+        "Film and asperity contact pressure"
+    } else {
+        "Film pressure"
+    };
     fig.title = Some(if study.bearing.load_n > 0.0 {
         format!(
-            "Film pressure for several L/D at W = {} N, {} rpm ({})",
+            "{what} for several L/D at W = {} N, {} rpm ({})",
             study.bearing.load_n,
             study.bearing.speed_rpm,
             study.bearing.cavitation.name()
         )
     } else {
         format!(
-            "Film pressure for several L/D at ε = {} ({})",
+            "{what} for several L/D at ε = {} ({})",
             study.bearing.eccentricity_ratio,
             study.bearing.cavitation.name()
         )

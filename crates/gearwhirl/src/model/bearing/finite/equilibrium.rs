@@ -53,7 +53,9 @@ impl<F: FnMut([f64; 2]) -> [f64; 2]> FilmForce for ClosedFormFilm<F> {
     }
 }
 
-/// The finite-length Reynolds solver as a [`FilmForce`] (force in N, journal at rest).
+/// The finite-length Reynolds solver as a [`FilmForce`] (force in N, journal at rest): the
+/// total force [`StaticSolution::force_n`], film + asperity contact when the workspace's
+/// [`super::FilmModel`] has contact, so the Newton balances ∫(p̄ + p_c) against W (spec §5.8).
 pub struct FiniteFilm<'a> {
     /// Workspace (its last solution warm-starts the next solve).
     pub workspace: &'a mut ReynoldsWorkspace,
