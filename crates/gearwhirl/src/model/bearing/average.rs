@@ -21,6 +21,11 @@
 //! clipped integrand has kinks at the film's rupture and reformation, so the error falls as
 //! n⁻² (tested). The cos/sin table is built once; a force evaluation allocates nothing.
 
+pub mod fast;
+mod table;
+
+pub use fast::{FastAverageShortFilm, FastForces};
+
 use super::mixed::{f52_fit, AsperityContact, ContactFactor, Roughness};
 use super::turbulence::Turbulence;
 use crate::error::InputError;

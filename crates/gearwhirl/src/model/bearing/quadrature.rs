@@ -57,6 +57,17 @@ impl GaussLegendre {
         Self { nodes, weights }
     }
 
+    /// The nodes on [−1, 1], ascending (copied once into the fixed-size rules of
+    /// `average::fast`).
+    pub(crate) fn nodes(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    /// The weights matching [`Self::nodes`].
+    pub(crate) fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
     /// ∫ₐᵇ f on one panel; `f` returns `M` integrands evaluated together.
     pub(crate) fn integrate<const M: usize>(
         &self,

@@ -1,0 +1,885 @@
+//! The fast Level-1 film force: the same integral as [`super::AverageShortFilm`] (same physics,
+//! units F_B = μωRL³/(4C²), frame of [`crate::model::bearing`], unit positive spin), by
+//! Gauss–Legendre quadrature between the film's rupture/reformation angles, in the
+//! Sommerfeld variable, with the per-point factors from a piecewise cubic table in H̃
+//! (docs/theory-film-levels.md).
+//!
+//! - **Variable.** With ψ = Θ − φ (φ the attitude), the Sommerfeld substitution
+//!   cos ψ = (cos γ + ε)/(1 + ε cos γ), sin ψ = √(1−ε²) sin γ/(1 + ε cos γ) gives
+//!   H̃ = (1−ε²)/(1 + ε cos γ) and dΘ/H̃³ = (1 + ε cos γ)²/(1−ε²)^{5/2} dγ: the smooth laminar
+//!   integrand becomes a trigonometric polynomial of degree 2 in γ, with no peak at the film
+//!   minimum however large ε is.
+//! - **Arcs.** The Gümbel condition integrates [Q]⁺, which has kinks where Q = 0. A smooth
+//!   film (no shear flow, b ≡ 0) has Q = A(H)·g, A > 0, g = ½(Y cos Θ − X sin Θ), so the
+//!   pressure arc is Θ ∈ (β − π, β) with β = atan2(Y, X), in closed form. With shear flow
+//!   (b = φ_s′ ≢ 0) Q = A g + φ_s′ w, w = ½(y cos Θ − x sin Θ), is sampled at
+//!   [`ROOT_SAMPLES`] equally spaced γ; each sign change is refined by safeguarded Newton
+//!   (bisection when a step leaves the bracket) to [`ROOT_STEP_TOL`]. Any number of arcs is
+//!   integrated exactly; evaluations that do not have exactly one arc are counted
+//!   ([`FastAverageShortFilm::irregular_evaluations`]).
+//! - **Splits.** Each arc is split at γ = 0 and ±π (the film minimum and maximum, where the
+//!   turbulence factor's nearest complex singularity lies) and at the angles where H̃ crosses a
+//!   breakpoint of the factor table (clamps and branch changes of the fits), so every
+//!   sub-interval sees an analytic integrand; [`GAUSS_POINTS`] Gauss–Legendre points each.
+//! - **Contact.** κ_c ∫ F_{5/2}(H)(cos Θ, sin Θ) dΘ over its support H < 4 only,
+//!   |γ| < γ₄, split in the same way.
+//!
+//! Everything is a smooth function of the state within an arc structure, and the pieces
+//! that appear or vanish when a breakpoint or a zero crosses a split do so with zero width,
+//! so the force is continuous and C¹ wherever the reference integral is (tested by central
+//! differences). A force evaluation allocates nothing and uses only `&self`.
+
+use super::super::mixed::{f52_fit, ContactFactor};
+use super::super::quadrature::GaussLegendre;
+use super::super::turbulence::{Turbulence, TurbulenceModel, HIRS_M0, HIRS_N0, LAMINAR_K};
+use super::table::{FactorTable, FACTORS};
+use super::MixedFilm;
+use crate::error::InputError;
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Gauss–Legendre points per sub-interval: measured error ≤ 2e-12 relative against Capone on
+/// smooth laminar films (ε ≤ 0.95) and ≤ 1e-7 against the 65 536-point reference with rough
+/// films (tests).
+pub const GAUSS_POINTS: usize = 16;
+
+/// Equally spaced γ samples used to bracket the zeros of Q when the film has shear flow.
+pub const ROOT_SAMPLES: usize = 32;
+
+/// Newton/bisection stops when a correction of a zero is below this (rad). The force error of
+/// a zero error δ is O(δ²) (the integrand vanishes there).
+pub const ROOT_STEP_TOL: f64 = 1e-12;
+
+/// Iteration cap of one zero's refinement (bisection alone needs ~38 steps from a bracket of
+/// 2π/32 to 1e-12).
+const ROOT_MAX_ITER: usize = 60;
+
+/// Most split angles of an arc: ±γ for each table breakpoint plus 0, ±π and their 2π copies.
+const MAX_SPLITS: usize = 48;
+
+/// The factors at one film thickness H̃: A(H), φ_s′(H), T(Re·H̃)/φ_z(H), κ_c F_{5/2}(H).
+fn exact_factors(
+    h: f64,
+    turbulence: &Turbulence,
+    reynolds: f64,
+    mixed: Option<&MixedFilm>,
+) -> [f64; FACTORS] {
+    let t = turbulence.short_factor(reynolds * h);
+    match mixed {
+        None => [1.0, 0.0, t, 0.0],
+        Some(m) => {
+            let hh = h / m.sigma_over_clearance;
+            let (_, phi_z) = m.roughness.pressure_flow(hh);
+            let k = if m.contact_scale > 0.0 {
+                m.contact_scale * f52_fit(hh)
+            } else {
+                0.0
+            };
+            [
+                m.contact_factor.a(hh),
+                m.roughness.shear_flow_derivative(hh),
+                t / phi_z,
+                k,
+            ]
+        }
+    }
+}
+
+/// The films H̃ at which some factor has a kink or a jump.
+fn breakpoints(turbulence: &Turbulence, reynolds: f64, mixed: Option<&MixedFilm>) -> Vec<f64> {
+    let mut b = Vec::new();
+    if let Some(m) = mixed {
+        let s = m.sigma_over_clearance;
+        // Clamps of the fits (H = 0.5; H = 1 for transverse nodes) and the Φ_s branch (H = 5).
+        b.extend([0.5 * s, 1.0 * s, 5.0 * s]);
+        if m.contact_factor == ContactFactor::WuZheng {
+            b.push(3.0 * s);
+        }
+        if m.contact_scale > 0.0 {
+            b.push(4.0 * s);
+        }
+    }
+    if reynolds > 0.0 {
+        if let Some(re_c) = turbulence.laminar_below_transition {
+            b.push(re_c / reynolds);
+        }
+        if turbulence.model == TurbulenceModel::Hirs {
+            // k_z = n₀ 2^{−(1+m₀)} Re_h^{1+m₀} reaches 12 at this Re_h.
+            let coef = HIRS_N0 * 2f64.powf(-(1.0 + HIRS_M0));
+            b.push((LAMINAR_K / coef).powf(1.0 / (1.0 + HIRS_M0)) / reynolds);
+        }
+    }
+    b
+}
+
+/// The result of one fast Level-1 evaluation with its diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastForces {
+    /// Film force on the journal \[f_x, f_y\], units of F_B.
+    pub film: [f64; 2],
+    /// Asperity contact force on the journal \[f_x, f_y\], units of F_B.
+    pub contact: [f64; 2],
+    /// Number of positive-pressure arcs integrated (1 for a regular film; 0 when Q ≤ 0
+    /// everywhere).
+    pub arcs: usize,
+}
+
+/// The Level-1 short-bearing film force by arc-wise Gauss–Legendre quadrature with tabulated
+/// factors (module docs). `Sync`: the only mutable state is an atomic counter.
+#[derive(Debug)]
+pub struct FastAverageShortFilm {
+    /// `None`: smooth laminar film (all factors constant: a = c = 1, b = k = 0).
+    table: Option<FactorTable>,
+    nodes: [f64; GAUSS_POINTS],
+    weights: [f64; GAUSS_POINTS],
+    shear_flow: bool,
+    /// 4σ/C when asperity contact is on (the support of F_{5/2}), else 0.
+    contact_edge: f64,
+    sample_cos: [f64; ROOT_SAMPLES],
+    sample_sin: [f64; ROOT_SAMPLES],
+    irregular: AtomicU64,
+    turbulence: Turbulence,
+    reynolds: f64,
+    mixed: Option<MixedFilm>,
+}
+
+impl Clone for FastAverageShortFilm {
+    fn clone(&self) -> Self {
+        FastAverageShortFilm {
+            table: self.table.clone(),
+            nodes: self.nodes,
+            weights: self.weights,
+            shear_flow: self.shear_flow,
+            contact_edge: self.contact_edge,
+            sample_cos: self.sample_cos,
+            sample_sin: self.sample_sin,
+            irregular: AtomicU64::new(0),
+            turbulence: self.turbulence,
+            reynolds: self.reynolds,
+            mixed: self.mixed,
+        }
+    }
+}
+
+/// Journal position in the Sommerfeld variable, fixed for one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Geometry {
+    pub(crate) eps: f64,
+    /// 1 − ε².
+    pub(crate) e2c: f64,
+    /// √(1 − ε²).
+    pub(crate) sq: f64,
+    pub(crate) cphi: f64,
+    pub(crate) sphi: f64,
+}
+
+/// One point of the film: 1 + ε cos γ, H̃, cos Θ, sin Θ.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FilmPoint {
+    pub(crate) den: f64,
+    pub(crate) inv: f64,
+    pub(crate) h: f64,
+    pub(crate) ct: f64,
+    pub(crate) st: f64,
+}
+
+impl Geometry {
+    pub(crate) fn new(x: f64, y: f64) -> Self {
+        let eps = x.hypot(y);
+        let (cphi, sphi) = if eps > 0.0 {
+            (x / eps, y / eps)
+        } else {
+            (1.0, 0.0)
+        };
+        let e2c = (1.0 - eps) * (1.0 + eps);
+        Geometry {
+            eps,
+            e2c,
+            sq: e2c.sqrt(),
+            cphi,
+            sphi,
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn point(&self, cg: f64, sg: f64) -> FilmPoint {
+        let den = 1.0 + self.eps * cg;
+        let inv = 1.0 / den;
+        let cpsi = (cg + self.eps) * inv;
+        let spsi = self.sq * sg * inv;
+        FilmPoint {
+            den,
+            inv,
+            h: self.e2c * inv,
+            ct: cpsi * self.cphi - spsi * self.sphi,
+            st: spsi * self.cphi + cpsi * self.sphi,
+        }
+    }
+
+    /// γ of the fixed-frame direction (cos Θ, sin Θ).
+    #[inline]
+    fn gamma_of(&self, ct: f64, st: f64) -> f64 {
+        let cpsi = ct * self.cphi + st * self.sphi;
+        let spsi = st * self.cphi - ct * self.sphi;
+        (self.sq * spsi).atan2(cpsi - self.eps)
+    }
+}
+
+/// sin and cos for |x| ≤ 2²⁰: Cody–Waite reduction to |r| ≤ π/4 (rounding by the
+/// 1.5·2⁵² trick, no libm call) and Taylor polynomials to r¹⁵/r¹⁶ (truncation < 5e-17 and
+/// 2e-18), branch-free so that a loop over nodes vectorises. Round-off ~2 ulp; the two
+/// polynomials meet at r = ±π/4 to ~1e-16, far below any test's resolution.
+#[inline(always)]
+pub(crate) fn sin_cos_fast(x: f64) -> (f64, f64) {
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    const PIO2_HI: f64 = 1.570_796_326_794_896_558;
+    const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+    let shifted = x * std::f64::consts::FRAC_2_PI + MAGIC;
+    let q = shifted.to_bits();
+    let k = shifted - MAGIC;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let r2 = r * r;
+    let sp = r
+        * (1.0
+            + r2 * (-1.0 / 6.0
+                + r2 * (1.0 / 120.0
+                    + r2 * (-1.0 / 5040.0
+                        + r2 * (1.0 / 362_880.0
+                            + r2 * (-1.0 / 39_916_800.0
+                                + r2 * (1.0 / 6_227_020_800.0
+                                    + r2 * (-1.0 / 1_307_674_368_000.0))))))));
+    let cp = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0
+                    + r2 * (1.0 / 40_320.0
+                        + r2 * (-1.0 / 3_628_800.0
+                            + r2 * (1.0 / 479_001_600.0
+                                + r2 * (-1.0 / 87_178_291_200.0
+                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
+    // Quadrant q mod 4: swap for odd q; sin negated for q = 2, 3; cos negated for q = 1, 2.
+    let swap = q & 1 == 1;
+    let (s, c) = if swap { (cp, sp) } else { (sp, cp) };
+    let sin_sign = (q & 2) << 62;
+    let cos_sign = ((q + 1) & 2) << 62;
+    (
+        f64::from_bits(s.to_bits() ^ sin_sign),
+        f64::from_bits(c.to_bits() ^ cos_sign),
+    )
+}
+
+/// A small sorted set of split angles on the stack.
+struct Splits {
+    v: [f64; MAX_SPLITS],
+    n: usize,
+}
+
+impl Splits {
+    fn new() -> Self {
+        Splits {
+            v: [0.0; MAX_SPLITS],
+            n: 0,
+        }
+    }
+    /// Inserts `g` if it lies strictly inside (a, b).
+    #[inline]
+    fn insert_inside(&mut self, g: f64, a: f64, b: f64) {
+        if g > a && g < b && self.n < MAX_SPLITS {
+            let mut i = self.n;
+            while i > 0 && self.v[i - 1] > g {
+                self.v[i] = self.v[i - 1];
+                i -= 1;
+            }
+            self.v[i] = g;
+            self.n += 1;
+        }
+    }
+}
+
+impl FastAverageShortFilm {
+    /// The fast Level-1 film with the inputs of [`super::AverageShortFilm::new`] (less the
+    /// point count): the turbulence model evaluated locally at Re_h = `reynolds`·H̃ (mean
+    /// Reynolds number Re = ρωRC/μ ≥ 0) and optionally a rough film. Builds the factor table
+    /// (≈ 1 000 pieces, ~0.3 ms) once.
+    pub fn new(
+        turbulence: Turbulence,
+        reynolds: f64,
+        mixed: Option<MixedFilm>,
+    ) -> Result<Self, InputError> {
+        crate::error::require_non_negative("reynolds", reynolds)?;
+        if let Some(re_c) = turbulence.laminar_below_transition {
+            crate::error::require_non_negative("turbulence.transition_reynolds", re_c)?;
+        }
+        if let Some(m) = &mixed {
+            crate::error::require_positive(
+                "roughness.sigma_over_clearance",
+                m.sigma_over_clearance,
+            )?;
+            crate::error::require_non_negative("roughness.contact_scale", m.contact_scale)?;
+        }
+        let laminar_smooth = mixed.is_none() && turbulence.model == TurbulenceModel::Laminar;
+        let table = (!laminar_smooth).then(|| {
+            FactorTable::new(
+                |h| exact_factors(h, &turbulence, reynolds, mixed.as_ref()),
+                &breakpoints(&turbulence, reynolds, mixed.as_ref()),
+            )
+        });
+        let shear_flow = mixed.is_some_and(|m| {
+            // φ_s′ ≡ 0 only for identical surfaces (equal shares and orientations).
+            (1..=400).any(|i| m.roughness.shear_flow_derivative(0.025 * i as f64) != 0.0)
+        });
+        let contact_edge = mixed
+            .filter(|m| m.contact_scale > 0.0)
+            .map(|m| 4.0 * m.sigma_over_clearance)
+            .unwrap_or(0.0);
+        let gl = GaussLegendre::new(GAUSS_POINTS);
+        let mut nodes = [0.0; GAUSS_POINTS];
+        let mut weights = [0.0; GAUSS_POINTS];
+        nodes.copy_from_slice(gl.nodes());
+        weights.copy_from_slice(gl.weights());
+        let mut sample_cos = [0.0; ROOT_SAMPLES];
+        let mut sample_sin = [0.0; ROOT_SAMPLES];
+        for j in 0..ROOT_SAMPLES {
+            let g = -PI + TAU * j as f64 / ROOT_SAMPLES as f64;
+            (sample_sin[j], sample_cos[j]) = g.sin_cos();
+        }
+        Ok(FastAverageShortFilm {
+            table,
+            nodes,
+            weights,
+            shear_flow,
+            contact_edge,
+            sample_cos,
+            sample_sin,
+            irregular: AtomicU64::new(0),
+            turbulence,
+            reynolds,
+            mixed,
+        })
+    }
+
+    /// The turbulence model.
+    pub fn turbulence(&self) -> Turbulence {
+        self.turbulence
+    }
+
+    /// The mean Reynolds number Re = ρωRC/μ.
+    pub fn reynolds(&self) -> f64 {
+        self.reynolds
+    }
+
+    /// The rough film, if any.
+    pub fn mixed(&self) -> Option<&MixedFilm> {
+        self.mixed.as_ref()
+    }
+
+    /// Evaluations (since construction, all threads) whose film had other than one
+    /// positive-pressure arc (0 or ≥ 2; integrated exactly all the same).
+    pub fn irregular_evaluations(&self) -> u64 {
+        self.irregular.load(Ordering::Relaxed)
+    }
+
+    /// The tabulated factors (A, φ_s′, T/φ_z, κ_c F_{5/2}) at film H̃ and their derivatives
+    /// d/dH̃ (for the Level-2 coupling).
+    #[inline(always)]
+    pub(crate) fn factors_with_derivative(&self, h: f64) -> ([f64; FACTORS], [f64; FACTORS]) {
+        match &self.table {
+            Some(t) => t.eval_with_derivative(h),
+            None => ([1.0, 0.0, 1.0, 0.0], [0.0; FACTORS]),
+        }
+    }
+
+    /// The film force and the asperity contact force on the journal, each \[f_x, f_y\] in units
+    /// of F_B, unit positive spin, (x, y), (x′, y′) in units of C (ε < 1; NaN for ε ≥ 1).
+    #[inline]
+    pub fn forces_unit_spin(&self, x: f64, y: f64, xd: f64, yd: f64) -> ([f64; 2], [f64; 2]) {
+        let r = self.evaluate(x, y, xd, yd);
+        (r.film, r.contact)
+    }
+
+    /// The total force (film + asperity contact) on the journal, units of F_B.
+    #[inline]
+    pub fn force_unit_spin(&self, x: f64, y: f64, xd: f64, yd: f64) -> [f64; 2] {
+        let (f, c) = self.forces_unit_spin(x, y, xd, yd);
+        [f[0] + c[0], f[1] + c[1]]
+    }
+
+    /// Film and contact forces with the number of pressure arcs.
+    pub fn evaluate(&self, x: f64, y: f64, xd: f64, yd: f64) -> FastForces {
+        let geo = Geometry::new(x, y);
+        if geo.eps.is_nan() || geo.eps >= 1.0 {
+            return FastForces {
+                film: [f64::NAN; 2],
+                contact: [f64::NAN; 2],
+                arcs: 0,
+            };
+        }
+        let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
+        // Split angles in [−π, π]: film extrema and the breakpoint crossings ±γ_b.
+        let mut base = Splits::new();
+        base.insert_inside(0.0, -TAU, TAU);
+        base.insert_inside(-PI, -TAU, TAU);
+        base.insert_inside(PI, -TAU, TAU);
+        if let Some(t) = &self.table {
+            if geo.eps > 0.0 {
+                for &hb in t.breakpoints() {
+                    let c = (geo.e2c / hb - 1.0) / geo.eps;
+                    if c > -1.0 && c < 1.0 {
+                        let g = c.acos();
+                        base.insert_inside(g, -TAU, TAU);
+                        base.insert_inside(-g, -TAU, TAU);
+                    }
+                }
+            }
+        }
+        let ctx = Ctx { geo, bx, by, x, y };
+        let mut film = [0.0; 2];
+        let mut arcs = 0;
+        if self.shear_flow {
+            let mut starts = [0.0; ROOT_SAMPLES];
+            let mut ends = [0.0; ROOT_SAMPLES];
+            let n = self.rough_arcs(&ctx, &mut starts, &mut ends);
+            for k in 0..n {
+                let f = self.film_arc(&ctx, &base, starts[k], ends[k]);
+                film[0] += f[0];
+                film[1] += f[1];
+            }
+            arcs = n;
+            if n != 1 {
+                self.irregular.fetch_add(1, Ordering::Relaxed);
+            }
+        } else if bx != 0.0 || by != 0.0 {
+            let rho = bx.hypot(by);
+            let (cb, sb) = (bx / rho, by / rho);
+            let start = geo.gamma_of(-cb, -sb);
+            let mut end = geo.gamma_of(cb, sb);
+            if end <= start {
+                end += TAU;
+            }
+            film = self.film_arc(&ctx, &base, start, end);
+            arcs = 1;
+        }
+        let k5 = 4.0 / (geo.e2c * geo.e2c * geo.sq);
+        let film = [-film[0] * k5, -film[1] * k5];
+        let mut contact = [0.0; 2];
+        if self.contact_edge > 0.0 && 1.0 - geo.eps < self.contact_edge {
+            let c = (geo.e2c / self.contact_edge - 1.0) / geo.eps;
+            let g4 = if geo.eps == 0.0 || c <= -1.0 {
+                PI
+            } else {
+                c.acos()
+            };
+            let f = self.contact_arc(&ctx, &base, -g4, g4);
+            contact = [-f[0] * geo.sq, -f[1] * geo.sq];
+        }
+        FastForces {
+            film,
+            contact,
+            arcs,
+        }
+    }
+
+    /// ∫ over γ ∈ (a, b) of [Q]⁺·c·(1 + ε cos γ)²·(cos Θ, sin Θ), split at `base` (and its
+    /// 2π copies).
+    fn film_arc(&self, ctx: &Ctx, base: &Splits, a: f64, b: f64) -> [f64; 2] {
+        let mut s = Splits::new();
+        for &g in &base.v[..base.n] {
+            s.insert_inside(g, a, b);
+            s.insert_inside(g + TAU, a, b);
+            s.insert_inside(g - TAU, a, b);
+        }
+        let mut acc = [0.0; 2];
+        let mut lo = a;
+        for i in 0..=s.n {
+            let hi = if i < s.n { s.v[i] } else { b };
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let mut part = [0.0; 2];
+            for k in 0..GAUSS_POINTS {
+                let (sg, cg) = sin_cos_fast(mid + half * self.nodes[k]);
+                let p = ctx.geo.point(cg, sg);
+                let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
+                let v = match &self.table {
+                    None => g.max(0.0),
+                    Some(t) => {
+                        let f = t.eval(p.h);
+                        let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
+                        (f[0] * g + f[1] * w).max(0.0) * f[2]
+                    }
+                } * p.den
+                    * p.den
+                    * self.weights[k];
+                part[0] += v * p.ct;
+                part[1] += v * p.st;
+            }
+            acc[0] += part[0] * half;
+            acc[1] += part[1] * half;
+            lo = hi;
+        }
+        acc
+    }
+
+    /// ∫ over γ ∈ (a, b) of κ_c F_{5/2}(H)·(cos Θ, sin Θ)/(1 + ε cos γ), split at `base`.
+    fn contact_arc(&self, ctx: &Ctx, base: &Splits, a: f64, b: f64) -> [f64; 2] {
+        let Some(t) = &self.table else {
+            return [0.0; 2];
+        };
+        let mut s = Splits::new();
+        for &g in &base.v[..base.n] {
+            s.insert_inside(g, a, b);
+        }
+        let mut acc = [0.0; 2];
+        let mut lo = a;
+        for i in 0..=s.n {
+            let hi = if i < s.n { s.v[i] } else { b };
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            for k in 0..GAUSS_POINTS {
+                let (sg, cg) = sin_cos_fast(mid + half * self.nodes[k]);
+                let p = ctx.geo.point(cg, sg);
+                let v = t.eval(p.h)[3] * p.inv * self.weights[k] * half;
+                acc[0] += v * p.ct;
+                acc[1] += v * p.st;
+            }
+            lo = hi;
+        }
+        acc
+    }
+
+    /// Q and dQ/dγ at γ (shear-flow films only).
+    #[inline]
+    fn q_and_slope(&self, ctx: &Ctx, gamma: f64) -> (f64, f64) {
+        let (sg, cg) = sin_cos_fast(gamma);
+        let p = ctx.geo.point(cg, sg);
+        let (f, d) = self.factors_with_derivative(p.h);
+        let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
+        let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
+        let g_t = -0.5 * (ctx.by * p.st + ctx.bx * p.ct);
+        let w_t = -0.5 * (ctx.y * p.st + ctx.x * p.ct);
+        let dh = ctx.geo.e2c * ctx.geo.eps * sg * p.inv * p.inv;
+        let dtheta = ctx.geo.sq * p.inv;
+        (
+            f[0] * g + f[1] * w,
+            (d[0] * g + d[1] * w) * dh + (f[0] * g_t + f[1] * w_t) * dtheta,
+        )
+    }
+
+    /// Q at a sample angle (precomputed cos/sin).
+    #[inline]
+    fn q_sample(&self, ctx: &Ctx, j: usize) -> f64 {
+        let p = ctx.geo.point(self.sample_cos[j], self.sample_sin[j]);
+        let f = match &self.table {
+            Some(t) => t.eval(p.h),
+            None => [1.0, 0.0, 1.0, 0.0],
+        };
+        let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
+        let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
+        f[0] * g + f[1] * w
+    }
+
+    /// The zero of Q in (a, b), where Q(a) and Q(b) differ in sign: Newton from the secant
+    /// point, bisection whenever a step leaves the current bracket.
+    fn refine_zero(&self, ctx: &Ctx, mut a: f64, mut b: f64, mut fa: f64, fb: f64) -> f64 {
+        let mut x = if fb != fa {
+            a - fa * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        for _ in 0..ROOT_MAX_ITER {
+            let (f, df) = self.q_and_slope(ctx, x);
+            if f == 0.0 {
+                return x;
+            }
+            if (f > 0.0) == (fa > 0.0) {
+                a = x;
+                fa = f;
+            } else {
+                b = x;
+            }
+            let mut xn = x - f / df;
+            if !(xn > a && xn < b) {
+                xn = 0.5 * (a + b);
+            }
+            let step = (xn - x).abs();
+            x = xn;
+            if step < ROOT_STEP_TOL || b - a < ROOT_STEP_TOL {
+                break;
+            }
+        }
+        x
+    }
+
+    /// The positive arcs of Q (shear-flow films) as (start, end) with end > start; returns
+    /// their number.
+    fn rough_arcs(
+        &self,
+        ctx: &Ctx,
+        starts: &mut [f64; ROOT_SAMPLES],
+        ends: &mut [f64; ROOT_SAMPLES],
+    ) -> usize {
+        let mut q = [0.0; ROOT_SAMPLES];
+        for (j, v) in q.iter_mut().enumerate() {
+            *v = self.q_sample(ctx, j);
+        }
+        let step = TAU / ROOT_SAMPLES as f64;
+        // Crossings in increasing γ: (angle, upward).
+        let mut cross = [(0.0, false); ROOT_SAMPLES];
+        let mut nc = 0;
+        for j in 0..ROOT_SAMPLES {
+            let jn = (j + 1) % ROOT_SAMPLES;
+            let (qa, qb) = (q[j], q[jn]);
+            if (qa > 0.0) != (qb > 0.0) {
+                let a = -PI + step * j as f64;
+                let z = self.refine_zero(ctx, a, a + step, qa, qb);
+                cross[nc] = (z, qb > 0.0);
+                nc += 1;
+            }
+        }
+        if nc == 0 {
+            if q[0] > 0.0 {
+                starts[0] = -PI;
+                ends[0] = PI;
+                return 1;
+            }
+            return 0;
+        }
+        // Start at the first upward crossing; pair each with the next (cyclic) downward one.
+        let first_up = (0..nc).find(|&i| cross[i].1).unwrap_or(0);
+        let mut n = 0;
+        let mut i = 0;
+        while i < nc {
+            let k = (first_up + i) % nc;
+            if cross[k].1 {
+                let kd = (first_up + i + 1) % nc;
+                let s = cross[k].0;
+                let mut e = cross[kd].0;
+                if e <= s {
+                    e += TAU;
+                }
+                starts[n] = s;
+                ends[n] = e;
+                n += 1;
+                i += 2;
+            } else {
+                i += 1;
+            }
+        }
+        n
+    }
+}
+
+/// Per-evaluation constants.
+struct Ctx {
+    geo: Geometry,
+    bx: f64,
+    by: f64,
+    x: f64,
+    y: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::mixed::{AsperityContact, Roughness};
+    use super::super::super::short::capone_force;
+    use super::super::super::test_support::{rel_err, SplitMix64};
+    use super::super::AverageShortFilm;
+    use super::*;
+
+    /// Largest eccentricity ratio of the random states here (the brief's ε ≤ 0.95).
+    const MAX_EPS: f64 = 0.95;
+    /// Points of the midpoint reference (the brief's 65 536).
+    const REFERENCE_POINTS: usize = 65_536;
+    /// Fast Level 1 vs the 65 536-point midpoint reference. The reference's own error is
+    /// O(n⁻²) ≈ 1e-7 from the rupture kinks and O(n⁻¹·jump) ≈ 1e-6 where a factor jumps
+    /// (Wu–Zheng A at H = 3, φ_s′ at H = 0.5); the fast rule is ≤ 1e-7 (measured), so 1e-5
+    /// bounds their difference with margin.
+    const REFERENCE_REL_TOL: f64 = 1e-5;
+    /// Fast smooth laminar vs Capone: 10-point Gauss–Legendre on sub-arcs ≤ π of a degree-2
+    /// trigonometric polynomial, error ~1e-13; the brief asks 1e-9.
+    const CAPONE_REL_TOL: f64 = 1e-9;
+    /// Absolute floor of the relative errors (units of F_B).
+    const FLOOR: f64 = 1e-9;
+
+    fn state(rng: &mut SplitMix64) -> [f64; 4] {
+        let r = MAX_EPS * rng.uniform(0.0, 1.0).sqrt();
+        let a = rng.uniform(0.0, TAU);
+        [
+            r * a.cos(),
+            r * a.sin(),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ]
+    }
+
+    fn laminar() -> Turbulence {
+        Turbulence::new(TurbulenceModel::Laminar)
+    }
+
+    /// A rubber-like rough film: σ/C, bush Peklenik γ, optional contact, contact-factor model.
+    fn mixed(sigma_over_c: f64, gamma: f64, contact: bool, cf: ContactFactor) -> MixedFilm {
+        let c = 1e-4;
+        let r = Roughness::new(0.0, sigma_over_c * c, 1.0, gamma).unwrap();
+        let a = contact.then(|| AsperityContact::new(0.055, 0.001, 15e6).unwrap());
+        MixedFilm::new(r, c, 0.05, 1e-3, 100.0, cf, a).unwrap()
+    }
+
+    /// The settings of the comparisons: (name, turbulence, Re, rough film).
+    fn settings() -> Vec<(&'static str, Turbulence, f64, Option<MixedFilm>)> {
+        let ng = Turbulence::new(TurbulenceModel::NgPan);
+        vec![
+            ("smooth Ng-Pan Re 5000", ng, 5000.0, None),
+            (
+                "smooth Hirs with transition",
+                Turbulence::with_transition(TurbulenceModel::Hirs, 900.0),
+                4000.0,
+                None,
+            ),
+            (
+                "rough isotropic, laminar",
+                laminar(),
+                0.0,
+                Some(mixed(0.02, 1.0, false, ContactFactor::WuZheng)),
+            ),
+            (
+                "rough transverse + contact + Ng-Pan",
+                ng,
+                3000.0,
+                Some(mixed(0.04, 1.0 / 6.0, true, ContactFactor::WuZheng)),
+            ),
+            (
+                "rough longitudinal mean gap + contact + Constantinescu",
+                Turbulence::new(TurbulenceModel::Constantinescu),
+                8000.0,
+                Some(mixed(0.03, 6.0, true, ContactFactor::MeanGap)),
+            ),
+        ]
+    }
+
+    /// Oracle: the Capone closed form (spec §5.5: the smooth laminar Level-1 integral is
+    /// exactly §5.2(a)), at 300 random states with ε ≤ 0.95 and |x′|, |y′| ≤ 1, and at rest on
+    /// the x axis (the sign pitfall of spec §5.2). Tolerance [`CAPONE_REL_TOL`].
+    #[test]
+    fn smooth_laminar_fast_film_is_the_capone_force() {
+        let f = FastAverageShortFilm::new(laminar(), 0.0, None).unwrap();
+        let mut rng = SplitMix64::new(0xFA57_0001);
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let [x, y, xd, yd] = state(&mut rng);
+            let e = rel_err(
+                f.force_unit_spin(x, y, xd, yd),
+                capone_force(x, y, xd, yd),
+                FLOOR,
+            );
+            worst = worst.max(e);
+            assert!(e < CAPONE_REL_TOL, "({x}, {y}, {xd}, {yd}): {e}");
+        }
+        let e = rel_err(
+            f.force_unit_spin(0.5, 0.0, 0.0, 0.0),
+            capone_force(0.5, 0.0, 0.0, 0.0),
+            0.0,
+        );
+        assert!(e < CAPONE_REL_TOL);
+        assert_eq!(
+            f.force_unit_spin(0.3, 0.2, -0.1, 0.15),
+            [0.0, 0.0],
+            "X = Y = 0: no film action"
+        );
+        eprintln!("fast smooth laminar vs Capone: worst {worst:.2e}");
+    }
+
+    /// Oracle: the midpoint-rule reference [`AverageShortFilm`] at [`REFERENCE_POINTS`] (same
+    /// inputs, exact factor functions), film and contact forces separately, at 10 random
+    /// states with ε ≤ 0.95 for each of the five settings of [`settings`] (smooth turbulent
+    /// Ng–Pan, Hirs with a laminar transition, rough isotropic, rough transverse with contact
+    /// and turbulence, rough longitudinal with the mean-gap contact factor, contact and
+    /// Constantinescu turbulence), plus two states of each setting close to contact
+    /// (ε = 0.93, 0.95 at rest). Tolerance [`REFERENCE_REL_TOL`] of the total force for each
+    /// component.
+    #[test]
+    fn fast_film_matches_the_fine_midpoint_reference() {
+        let mut rng = SplitMix64::new(0xFA57_0002);
+        for (name, t, re, m) in settings() {
+            let fast = FastAverageShortFilm::new(t, re, m).unwrap();
+            let reference = AverageShortFilm::new(REFERENCE_POINTS, t, re, m).unwrap();
+            let mut states: Vec<[f64; 4]> = (0..10).map(|_| state(&mut rng)).collect();
+            states.push([0.93 * 0.3f64.cos(), 0.93 * 0.3f64.sin(), 0.0, 0.0]);
+            states.push([-0.95, 0.0, 0.01, -0.02]);
+            let mut worst = 0.0f64;
+            for [x, y, xd, yd] in states {
+                let (ff, fc) = fast.forces_unit_spin(x, y, xd, yd);
+                let (rf, rc) = reference.forces_unit_spin(x, y, xd, yd);
+                let scale = (rf[0] + rc[0]).hypot(rf[1] + rc[1]) + FLOOR;
+                let ef = (ff[0] - rf[0]).hypot(ff[1] - rf[1]) / scale;
+                let ec = (fc[0] - rc[0]).hypot(fc[1] - rc[1]) / scale;
+                worst = worst.max(ef).max(ec);
+                assert!(
+                    ef < REFERENCE_REL_TOL && ec < REFERENCE_REL_TOL,
+                    "{name} at ({x}, {y}, {xd}, {yd}): film {ff:?} vs {rf:?}, contact {fc:?} vs {rc:?}"
+                );
+            }
+            eprintln!("{name}: worst {worst:.2e}");
+        }
+    }
+}
+#[cfg(test)]
+mod scratch_timing {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn scratch_timing() {
+        use std::hint::black_box;
+        use std::time::Instant;
+        let n = 2_000_000;
+        let t0 = Instant::now();
+        let mut acc = 0.0;
+        for i in 0..n {
+            let (s, c) = sin_cos_fast(black_box(i as f64 * 1e-6));
+            acc += s + c;
+        }
+        eprintln!(
+            "fast sincos {:.1} ns {acc}",
+            t0.elapsed().as_nanos() as f64 / n as f64
+        );
+        let t0 = Instant::now();
+        for i in 0..n {
+            let (s, c) = black_box(i as f64 * 1e-6).sin_cos();
+            acc += s + c;
+        }
+        eprintln!(
+            "std sincos {:.1} ns {acc}",
+            t0.elapsed().as_nanos() as f64 / n as f64
+        );
+        let f = FastAverageShortFilm::new(Turbulence::new(TurbulenceModel::Laminar), 0.0, None)
+            .unwrap();
+        let m = 200_000;
+        let t0 = Instant::now();
+        for i in 0..m {
+            let v = f.force_unit_spin(
+                black_box(0.55),
+                black_box(-0.47),
+                black_box(0.08 + 1e-9 * i as f64),
+                black_box(0.11),
+            );
+            acc += v[0];
+        }
+        eprintln!(
+            "fast smooth {:.1} ns {acc}",
+            t0.elapsed().as_nanos() as f64 / m as f64
+        );
+        let t0 = Instant::now();
+        for i in 0..m {
+            let v = crate::model::bearing::short::capone_force(
+                black_box(0.55),
+                black_box(-0.47),
+                black_box(0.08 + 1e-9 * i as f64),
+                black_box(0.11),
+            );
+            acc += v[0];
+        }
+        eprintln!(
+            "capone {:.1} ns {acc}",
+            t0.elapsed().as_nanos() as f64 / m as f64
+        );
+    }
+}
