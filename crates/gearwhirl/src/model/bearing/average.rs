@@ -21,9 +21,14 @@
 //! clipped integrand has kinks at the film's rupture and reformation, so the error falls as
 //! n⁻² (tested). The cos/sin table is built once; a force evaluation allocates nothing.
 
+pub mod deformable;
 pub mod fast;
 mod table;
 
+pub use deformable::{
+    winkler_compliance, BushCompliance, CouplingSettings, CouplingStatus, DeformableForces,
+    DeformableShortFilm,
+};
 pub use fast::{FastAverageShortFilm, FastForces};
 
 use super::mixed::{f52_fit, AsperityContact, ContactFactor, Roughness};

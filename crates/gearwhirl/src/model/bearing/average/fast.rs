@@ -8,7 +8,8 @@
 //!   cos ψ = (cos γ + ε)/(1 + ε cos γ), sin ψ = √(1−ε²) sin γ/(1 + ε cos γ) gives
 //!   H̃ = (1−ε²)/(1 + ε cos γ) and dΘ/H̃³ = (1 + ε cos γ)²/(1−ε²)^{5/2} dγ: the smooth laminar
 //!   integrand becomes a trigonometric polynomial of degree 2 in γ, with no peak at the film
-//!   minimum however large ε is.
+//!   minimum however large ε is. The quadrature runs in u = tan(γ/4) ∈ [−1, 1], where
+//!   cos γ, sin γ and dγ/du are rational (one division per node, no trigonometric call).
 //! - **Arcs.** The Gümbel condition integrates [Q]⁺, which has kinks where Q = 0. A smooth
 //!   film (no shear flow, b ≡ 0) has Q = A(H)·g, A > 0, g = ½(Y cos Θ − X sin Θ), so the
 //!   pressure arc is Θ ∈ (β − π, β) with β = atan2(Y, X), in closed form. With shear flow
@@ -17,8 +18,8 @@
 //!   (bisection when a step leaves the bracket) to [`ROOT_STEP_TOL`]. Any number of arcs is
 //!   integrated exactly; evaluations that do not have exactly one arc are counted
 //!   ([`FastAverageShortFilm::irregular_evaluations`]).
-//! - **Splits.** Each arc is split at γ = 0 and ±π (the film minimum and maximum, where the
-//!   turbulence factor's nearest complex singularity lies) and at the angles where H̃ crosses a
+//! - **Splits.** Each arc is split at γ = 0 and ±π (u = 0, ±1: the film minimum and maximum,
+//!   where the turbulence factor's nearest complex singularity lies) and at the angles where H̃ crosses a
 //!   breakpoint of the factor table (clamps and branch changes of the fits), so every
 //!   sub-interval sees an analytic integrand; [`GAUSS_POINTS`] Gauss–Legendre points each.
 //! - **Contact.** κ_c ∫ F_{5/2}(H)(cos Θ, sin Θ) dΘ over its support H < 4 only,
@@ -38,10 +39,15 @@ use crate::error::InputError;
 use std::f64::consts::{PI, TAU};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Gauss–Legendre points per sub-interval: measured error ≤ 2e-12 relative against Capone on
-/// smooth laminar films (ε ≤ 0.95) and ≤ 1e-7 against the 65 536-point reference with rough
-/// films (tests).
+/// Gauss–Legendre points per sub-interval with tabulated factors (turbulence, roughness):
+/// 10 points left errors up to 1.4e-6 at ε ≈ 0.9 (the turbulence factor's branch point
+/// near the film maximum); 16 bring them to ~1e-9 (measured against the 1 048 576-point
+/// midpoint rule).
 pub const GAUSS_POINTS: usize = 16;
+
+/// Gauss–Legendre points per sub-interval of a smooth laminar film, whose integrand is a
+/// trigonometric polynomial of degree 2 in γ: error ~1e-13 against Capone (tested).
+pub const GAUSS_POINTS_TRIG: usize = 12;
 
 /// Equally spaced γ samples used to bracket the zeros of Q when the film has shear flow.
 pub const ROOT_SAMPLES: usize = 32;
@@ -54,11 +60,11 @@ pub const ROOT_STEP_TOL: f64 = 1e-12;
 /// 2π/32 to 1e-12).
 const ROOT_MAX_ITER: usize = 60;
 
-/// Most split angles of an arc: ±γ for each table breakpoint plus 0, ±π and their 2π copies.
-const MAX_SPLITS: usize = 48;
+/// Most split points: ±u for each table breakpoint (at most 7) and the film minimum.
+const MAX_SPLITS: usize = 24;
 
 /// The factors at one film thickness H̃: A(H), φ_s′(H), T(Re·H̃)/φ_z(H), κ_c F_{5/2}(H).
-fn exact_factors(
+pub(crate) fn exact_factors(
     h: f64,
     turbulence: &Turbulence,
     reynolds: f64,
@@ -132,11 +138,13 @@ pub struct FastAverageShortFilm {
     table: Option<FactorTable>,
     nodes: [f64; GAUSS_POINTS],
     weights: [f64; GAUSS_POINTS],
+    nodes_trig: [f64; GAUSS_POINTS_TRIG],
+    weights_trig: [f64; GAUSS_POINTS_TRIG],
     shear_flow: bool,
     /// 4σ/C when asperity contact is on (the support of F_{5/2}), else 0.
     contact_edge: f64,
-    sample_cos: [f64; ROOT_SAMPLES],
-    sample_sin: [f64; ROOT_SAMPLES],
+    /// u = tan(γ/4) at γ = −π + 2πj/[`ROOT_SAMPLES`], j = 0..=ROOT_SAMPLES.
+    sample_u: [f64; ROOT_SAMPLES + 1],
     irregular: AtomicU64,
     turbulence: Turbulence,
     reynolds: f64,
@@ -149,10 +157,11 @@ impl Clone for FastAverageShortFilm {
             table: self.table.clone(),
             nodes: self.nodes,
             weights: self.weights,
+            nodes_trig: self.nodes_trig,
+            weights_trig: self.weights_trig,
             shear_flow: self.shear_flow,
             contact_edge: self.contact_edge,
-            sample_cos: self.sample_cos,
-            sample_sin: self.sample_sin,
+            sample_u: self.sample_u,
             irregular: AtomicU64::new(0),
             turbulence: self.turbulence,
             reynolds: self.reynolds,
@@ -161,7 +170,7 @@ impl Clone for FastAverageShortFilm {
     }
 }
 
-/// Journal position in the Sommerfeld variable, fixed for one evaluation.
+/// Journal position, fixed for one evaluation.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Geometry {
     pub(crate) eps: f64,
@@ -173,14 +182,23 @@ pub(crate) struct Geometry {
     pub(crate) sphi: f64,
 }
 
-/// One point of the film: 1 + ε cos γ, H̃, cos Θ, sin Θ.
+/// One point of the film at u = tan(γ/4): H̃, cos Θ, sin Θ and the weights of the film and
+/// contact integrands.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FilmPoint {
-    pub(crate) den: f64,
-    pub(crate) inv: f64,
     pub(crate) h: f64,
     pub(crate) ct: f64,
     pub(crate) st: f64,
+    /// (1 + ε cos γ)² dγ/du = 4E²/p⁵ (film integrand weight, before (1−ε²)^{−5/2}).
+    pub(crate) film_weight: f64,
+    /// dγ/du/(1 + ε cos γ) = 4p/E (contact integrand weight, before √(1−ε²)).
+    pub(crate) contact_weight: f64,
+    /// dγ/du = 4/p.
+    pub(crate) dgamma_du: f64,
+    /// sin γ.
+    pub(crate) sg: f64,
+    /// 1/(1 + ε cos γ).
+    pub(crate) inv: f64,
 }
 
 impl Geometry {
@@ -201,74 +219,57 @@ impl Geometry {
         }
     }
 
+    /// The film at u = tan(γ/4) ∈ [−1, 1]: with p = 1 + u², cos γ = (1 − 6u² + u⁴)/p²,
+    /// sin γ = 4u(1 − u²)/p², dγ/du = 4/p; E = p²(1 + ε cos γ). One division, no
+    /// trigonometric call.
     #[inline(always)]
-    pub(crate) fn point(&self, cg: f64, sg: f64) -> FilmPoint {
-        let den = 1.0 + self.eps * cg;
-        let inv = 1.0 / den;
-        let cpsi = (cg + self.eps) * inv;
-        let spsi = self.sq * sg * inv;
+    pub(crate) fn point(&self, u: f64) -> FilmPoint {
+        let u2 = u * u;
+        let p = 1.0 + u2;
+        let d2 = p * p;
+        let nc = 1.0 - 6.0 * u2 + u2 * u2;
+        let ns = 4.0 * u * (1.0 - u2);
+        let e = d2 + self.eps * nc;
+        let r = 1.0 / (e * p);
+        let inv_e = p * r;
+        let inv_p = e * r;
+        let cpsi = (nc + self.eps * d2) * inv_e;
+        let spsi = self.sq * ns * inv_e;
+        let inv_p2 = inv_p * inv_p;
         FilmPoint {
-            den,
-            inv,
-            h: self.e2c * inv,
+            h: self.e2c * d2 * inv_e,
             ct: cpsi * self.cphi - spsi * self.sphi,
             st: spsi * self.cphi + cpsi * self.sphi,
+            film_weight: 4.0 * e * e * inv_p2 * inv_p2 * inv_p,
+            contact_weight: 4.0 * p * inv_e,
+            dgamma_du: 4.0 * inv_p,
+            sg: ns * inv_p2,
+            inv: d2 * inv_e,
         }
     }
 
-    /// γ of the fixed-frame direction (cos Θ, sin Θ).
+    /// u = tan(γ/4) of the fixed-frame direction (cos Θ, sin Θ), by half angles (γ ∈ [−π, π]).
     #[inline]
-    fn gamma_of(&self, ct: f64, st: f64) -> f64 {
+    fn u_of(&self, ct: f64, st: f64) -> f64 {
         let cpsi = ct * self.cphi + st * self.sphi;
         let spsi = st * self.cphi - ct * self.sphi;
-        (self.sq * spsi).atan2(cpsi - self.eps)
+        let d = 1.0 - self.eps * cpsi;
+        let cg = ((cpsi - self.eps) / d).clamp(-1.0, 1.0);
+        let sg = self.sq * spsi / d;
+        u_of_cos(cg, sg)
     }
 }
 
-/// sin and cos for |x| ≤ 2²⁰: Cody–Waite reduction to |r| ≤ π/4 (rounding by the
-/// 1.5·2⁵² trick, no libm call) and Taylor polynomials to r¹⁵/r¹⁶ (truncation < 5e-17 and
-/// 2e-18), branch-free so that a loop over nodes vectorises. Round-off ~2 ulp; the two
-/// polynomials meet at r = ±π/4 to ~1e-16, far below any test's resolution.
-#[inline(always)]
-pub(crate) fn sin_cos_fast(x: f64) -> (f64, f64) {
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    const PIO2_HI: f64 = 1.570_796_326_794_896_558;
-    const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
-    let shifted = x * std::f64::consts::FRAC_2_PI + MAGIC;
-    let q = shifted.to_bits();
-    let k = shifted - MAGIC;
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
-    let r2 = r * r;
-    let sp = r
-        * (1.0
-            + r2 * (-1.0 / 6.0
-                + r2 * (1.0 / 120.0
-                    + r2 * (-1.0 / 5040.0
-                        + r2 * (1.0 / 362_880.0
-                            + r2 * (-1.0 / 39_916_800.0
-                                + r2 * (1.0 / 6_227_020_800.0
-                                    + r2 * (-1.0 / 1_307_674_368_000.0))))))));
-    let cp = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40_320.0
-                        + r2 * (-1.0 / 3_628_800.0
-                            + r2 * (1.0 / 479_001_600.0
-                                + r2 * (-1.0 / 87_178_291_200.0
-                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
-    // Quadrant q mod 4: swap for odd q; sin negated for q = 2, 3; cos negated for q = 1, 2.
-    let swap = q & 1 == 1;
-    let (s, c) = if swap { (cp, sp) } else { (sp, cp) };
-    let sin_sign = (q & 2) << 62;
-    let cos_sign = ((q + 1) & 2) << 62;
-    (
-        f64::from_bits(s.to_bits() ^ sin_sign),
-        f64::from_bits(c.to_bits() ^ cos_sign),
-    )
+/// tan(γ/4) from cos γ and the sign of sin γ (γ ∈ [−π, π]; sin γ = ±0 at γ = ±π picks the
+/// side).
+#[inline]
+fn u_of_cos(cg: f64, sg: f64) -> f64 {
+    let ch = (0.5 * (1.0 + cg)).max(0.0).sqrt();
+    let sh = (0.5 * (1.0 - cg)).max(0.0).sqrt().copysign(sg);
+    sh / (1.0 + ch)
 }
 
-/// A small sorted set of split angles on the stack.
+/// A small sorted set of split points (in u) on the stack.
 struct Splits {
     v: [f64; MAX_SPLITS],
     n: usize,
@@ -300,7 +301,7 @@ impl FastAverageShortFilm {
     /// The fast Level-1 film with the inputs of [`super::AverageShortFilm::new`] (less the
     /// point count): the turbulence model evaluated locally at Re_h = `reynolds`·H̃ (mean
     /// Reynolds number Re = ρωRC/μ ≥ 0) and optionally a rough film. Builds the factor table
-    /// (≈ 1 000 pieces, ~0.3 ms) once.
+    /// (≈ 1 000 pieces) once.
     pub fn new(
         turbulence: Turbulence,
         reynolds: f64,
@@ -337,20 +338,27 @@ impl FastAverageShortFilm {
         let mut weights = [0.0; GAUSS_POINTS];
         nodes.copy_from_slice(gl.nodes());
         weights.copy_from_slice(gl.weights());
-        let mut sample_cos = [0.0; ROOT_SAMPLES];
-        let mut sample_sin = [0.0; ROOT_SAMPLES];
-        for j in 0..ROOT_SAMPLES {
+        let gl = GaussLegendre::new(GAUSS_POINTS_TRIG);
+        let mut nodes_trig = [0.0; GAUSS_POINTS_TRIG];
+        let mut weights_trig = [0.0; GAUSS_POINTS_TRIG];
+        nodes_trig.copy_from_slice(gl.nodes());
+        weights_trig.copy_from_slice(gl.weights());
+        let mut sample_u = [0.0; ROOT_SAMPLES + 1];
+        for (j, u) in sample_u.iter_mut().enumerate() {
             let g = -PI + TAU * j as f64 / ROOT_SAMPLES as f64;
-            (sample_sin[j], sample_cos[j]) = g.sin_cos();
+            *u = (0.25 * g).tan();
         }
+        sample_u[0] = -1.0;
+        sample_u[ROOT_SAMPLES] = 1.0;
         Ok(FastAverageShortFilm {
             table,
             nodes,
             weights,
+            nodes_trig,
+            weights_trig,
             shear_flow,
             contact_edge,
-            sample_cos,
-            sample_sin,
+            sample_u,
             irregular: AtomicU64::new(0),
             turbulence,
             reynolds,
@@ -415,19 +423,17 @@ impl FastAverageShortFilm {
             };
         }
         let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
-        // Split angles in [−π, π]: film extrema and the breakpoint crossings ±γ_b.
+        // Split points in u ∈ (−1, 1): the film minimum u = 0 and the breakpoint crossings.
         let mut base = Splits::new();
-        base.insert_inside(0.0, -TAU, TAU);
-        base.insert_inside(-PI, -TAU, TAU);
-        base.insert_inside(PI, -TAU, TAU);
+        base.insert_inside(0.0, -1.0, 1.0);
         if let Some(t) = &self.table {
             if geo.eps > 0.0 {
                 for &hb in t.breakpoints() {
                     let c = (geo.e2c / hb - 1.0) / geo.eps;
                     if c > -1.0 && c < 1.0 {
-                        let g = c.acos();
-                        base.insert_inside(g, -TAU, TAU);
-                        base.insert_inside(-g, -TAU, TAU);
+                        let u = u_of_cos(c, 1.0);
+                        base.insert_inside(u, -1.0, 1.0);
+                        base.insert_inside(-u, -1.0, 1.0);
                     }
                 }
             }
@@ -451,11 +457,9 @@ impl FastAverageShortFilm {
         } else if bx != 0.0 || by != 0.0 {
             let rho = bx.hypot(by);
             let (cb, sb) = (bx / rho, by / rho);
-            let start = geo.gamma_of(-cb, -sb);
-            let mut end = geo.gamma_of(cb, sb);
-            if end <= start {
-                end += TAU;
-            }
+            // g = ½ρ sin(β − Θ) > 0 for Θ ∈ (β − π, β).
+            let start = geo.u_of(-cb, -sb);
+            let end = geo.u_of(cb, sb);
             film = self.film_arc(&ctx, &base, start, end);
             arcs = 1;
         }
@@ -464,12 +468,12 @@ impl FastAverageShortFilm {
         let mut contact = [0.0; 2];
         if self.contact_edge > 0.0 && 1.0 - geo.eps < self.contact_edge {
             let c = (geo.e2c / self.contact_edge - 1.0) / geo.eps;
-            let g4 = if geo.eps == 0.0 || c <= -1.0 {
-                PI
+            let u4 = if geo.eps == 0.0 || c <= -1.0 {
+                1.0
             } else {
-                c.acos()
+                u_of_cos(c, 1.0)
             };
-            let f = self.contact_arc(&ctx, &base, -g4, g4);
+            let f = self.contact_arc(&ctx, &base, -u4, u4);
             contact = [-f[0] * geo.sq, -f[1] * geo.sq];
         }
         FastForces {
@@ -479,93 +483,145 @@ impl FastAverageShortFilm {
         }
     }
 
-    /// ∫ over γ ∈ (a, b) of [Q]⁺·c·(1 + ε cos γ)²·(cos Θ, sin Θ), split at `base` (and its
-    /// 2π copies).
+    /// ∫ of [Q]⁺·c·(1 + ε cos γ)²·(cos Θ, sin Θ) dγ over the arc from u = `a` to u = `b`
+    /// (through u = ±1 when b ≤ a), split at `base`.
     fn film_arc(&self, ctx: &Ctx, base: &Splits, a: f64, b: f64) -> [f64; 2] {
-        let mut s = Splits::new();
-        for &g in &base.v[..base.n] {
-            s.insert_inside(g, a, b);
-            s.insert_inside(g + TAU, a, b);
-            s.insert_inside(g - TAU, a, b);
+        if b > a {
+            self.film_span(ctx, base, a, b)
+        } else {
+            let f1 = self.film_span(ctx, base, a, 1.0);
+            let f2 = self.film_span(ctx, base, -1.0, b);
+            [f1[0] + f2[0], f1[1] + f2[1]]
         }
+    }
+
+    /// [`Self::film_arc`] on a u-interval a < b inside [−1, 1].
+    fn film_span(&self, ctx: &Ctx, base: &Splits, a: f64, b: f64) -> [f64; 2] {
         let mut acc = [0.0; 2];
         let mut lo = a;
-        for i in 0..=s.n {
-            let hi = if i < s.n { s.v[i] } else { b };
-            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            let mut part = [0.0; 2];
-            for k in 0..GAUSS_POINTS {
-                let (sg, cg) = sin_cos_fast(mid + half * self.nodes[k]);
-                let p = ctx.geo.point(cg, sg);
-                let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
-                let v = match &self.table {
-                    None => g.max(0.0),
-                    Some(t) => {
-                        let f = t.eval(p.h);
-                        let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
-                        (f[0] * g + f[1] * w).max(0.0) * f[2]
-                    }
-                } * p.den
-                    * p.den
-                    * self.weights[k];
-                part[0] += v * p.ct;
-                part[1] += v * p.st;
+        let mut i = 0;
+        loop {
+            while i < base.n && base.v[i] <= lo {
+                i += 1;
             }
-            acc[0] += part[0] * half;
-            acc[1] += part[1] * half;
+            let hi = if i < base.n && base.v[i] < b {
+                base.v[i]
+            } else {
+                b
+            };
+            let part = match &self.table {
+                None => self.film_piece::<GAUSS_POINTS_TRIG>(
+                    ctx,
+                    None,
+                    lo,
+                    hi,
+                    &self.nodes_trig,
+                    &self.weights_trig,
+                ),
+                Some(t) => self.film_piece::<GAUSS_POINTS>(
+                    ctx,
+                    Some(t),
+                    lo,
+                    hi,
+                    &self.nodes,
+                    &self.weights,
+                ),
+            };
+            acc[0] += part[0];
+            acc[1] += part[1];
+            if hi >= b {
+                break;
+            }
             lo = hi;
         }
         acc
     }
 
-    /// ∫ over γ ∈ (a, b) of κ_c F_{5/2}(H)·(cos Θ, sin Θ)/(1 + ε cos γ), split at `base`.
+    /// Gauss–Legendre on one piece (lo, hi) of u.
+    #[inline(always)]
+    fn film_piece<const N: usize>(
+        &self,
+        ctx: &Ctx,
+        table: Option<&FactorTable>,
+        lo: f64,
+        hi: f64,
+        nodes: &[f64; N],
+        weights: &[f64; N],
+    ) -> [f64; 2] {
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut part = [0.0; 2];
+        for k in 0..N {
+            let p = ctx.geo.point(mid + half * nodes[k]);
+            let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
+            let q = match table {
+                None => g.max(0.0),
+                Some(t) => {
+                    let f = t.eval(p.h);
+                    let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
+                    (f[0] * g + f[1] * w).max(0.0) * f[2]
+                }
+            };
+            let v = q * p.film_weight * weights[k];
+            part[0] += v * p.ct;
+            part[1] += v * p.st;
+        }
+        [part[0] * half, part[1] * half]
+    }
+
+    /// ∫ of κ_c F_{5/2}(H)·(cos Θ, sin Θ)/(1 + ε cos γ) dγ over u ∈ (a, b), split at `base`.
     fn contact_arc(&self, ctx: &Ctx, base: &Splits, a: f64, b: f64) -> [f64; 2] {
         let Some(t) = &self.table else {
             return [0.0; 2];
         };
-        let mut s = Splits::new();
-        for &g in &base.v[..base.n] {
-            s.insert_inside(g, a, b);
-        }
         let mut acc = [0.0; 2];
         let mut lo = a;
-        for i in 0..=s.n {
-            let hi = if i < s.n { s.v[i] } else { b };
+        let mut i = 0;
+        loop {
+            while i < base.n && base.v[i] <= lo {
+                i += 1;
+            }
+            let hi = if i < base.n && base.v[i] < b {
+                base.v[i]
+            } else {
+                b
+            };
             let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
             for k in 0..GAUSS_POINTS {
-                let (sg, cg) = sin_cos_fast(mid + half * self.nodes[k]);
-                let p = ctx.geo.point(cg, sg);
-                let v = t.eval(p.h)[3] * p.inv * self.weights[k] * half;
+                let p = ctx.geo.point(mid + half * self.nodes[k]);
+                let v = t.eval(p.h)[3] * p.contact_weight * self.weights[k] * half;
                 acc[0] += v * p.ct;
                 acc[1] += v * p.st;
+            }
+            if hi >= b {
+                break;
             }
             lo = hi;
         }
         acc
     }
 
-    /// Q and dQ/dγ at γ (shear-flow films only).
+    /// Q and dQ/du at u (shear-flow films only).
     #[inline]
-    fn q_and_slope(&self, ctx: &Ctx, gamma: f64) -> (f64, f64) {
-        let (sg, cg) = sin_cos_fast(gamma);
-        let p = ctx.geo.point(cg, sg);
+    fn q_and_slope(&self, ctx: &Ctx, u: f64) -> (f64, f64) {
+        let p = ctx.geo.point(u);
         let (f, d) = self.factors_with_derivative(p.h);
         let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
         let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
         let g_t = -0.5 * (ctx.by * p.st + ctx.bx * p.ct);
         let w_t = -0.5 * (ctx.y * p.st + ctx.x * p.ct);
-        let dh = ctx.geo.e2c * ctx.geo.eps * sg * p.inv * p.inv;
+        // dH̃/dγ = (1−ε²) ε sin γ/(1 + ε cos γ)², dΘ/dγ = √(1−ε²)/(1 + ε cos γ).
+        let dh = ctx.geo.e2c * ctx.geo.eps * p.sg * p.inv * p.inv;
         let dtheta = ctx.geo.sq * p.inv;
         (
             f[0] * g + f[1] * w,
-            (d[0] * g + d[1] * w) * dh + (f[0] * g_t + f[1] * w_t) * dtheta,
+            ((d[0] * g + d[1] * w) * dh + (f[0] * g_t + f[1] * w_t) * dtheta) * p.dgamma_du,
         )
     }
 
-    /// Q at a sample angle (precomputed cos/sin).
+    /// Q at u (shear-flow films only).
     #[inline]
-    fn q_sample(&self, ctx: &Ctx, j: usize) -> f64 {
-        let p = ctx.geo.point(self.sample_cos[j], self.sample_sin[j]);
+    fn q_at(&self, ctx: &Ctx, u: f64) -> f64 {
+        let p = ctx.geo.point(u);
         let f = match &self.table {
             Some(t) => t.eval(p.h),
             None => [1.0, 0.0, 1.0, 0.0],
@@ -610,59 +666,45 @@ impl FastAverageShortFilm {
         x
     }
 
-    /// The positive arcs of Q (shear-flow films) as (start, end) with end > start; returns
-    /// their number.
+    /// The positive arcs of Q (shear-flow films) as (start, end) in u, through u = ±1 when
+    /// end ≤ start; returns their number.
     fn rough_arcs(
         &self,
         ctx: &Ctx,
         starts: &mut [f64; ROOT_SAMPLES],
         ends: &mut [f64; ROOT_SAMPLES],
     ) -> usize {
-        let mut q = [0.0; ROOT_SAMPLES];
-        for (j, v) in q.iter_mut().enumerate() {
-            *v = self.q_sample(ctx, j);
+        let mut q = [0.0; ROOT_SAMPLES + 1];
+        for j in 0..ROOT_SAMPLES {
+            q[j] = self.q_at(ctx, self.sample_u[j]);
         }
-        let step = TAU / ROOT_SAMPLES as f64;
-        // Crossings in increasing γ: (angle, upward).
+        q[ROOT_SAMPLES] = q[0];
+        // Crossings in increasing u: (u, upward).
         let mut cross = [(0.0, false); ROOT_SAMPLES];
         let mut nc = 0;
         for j in 0..ROOT_SAMPLES {
-            let jn = (j + 1) % ROOT_SAMPLES;
-            let (qa, qb) = (q[j], q[jn]);
+            let (qa, qb) = (q[j], q[j + 1]);
             if (qa > 0.0) != (qb > 0.0) {
-                let a = -PI + step * j as f64;
-                let z = self.refine_zero(ctx, a, a + step, qa, qb);
-                cross[nc] = (z, qb > 0.0);
+                let (a, b) = (self.sample_u[j], self.sample_u[j + 1]);
+                cross[nc] = (self.refine_zero(ctx, a, b, qa, qb), qb > 0.0);
                 nc += 1;
             }
         }
         if nc == 0 {
             if q[0] > 0.0 {
-                starts[0] = -PI;
-                ends[0] = PI;
+                starts[0] = -1.0;
+                ends[0] = 1.0;
                 return 1;
             }
             return 0;
         }
-        // Start at the first upward crossing; pair each with the next (cyclic) downward one.
-        let first_up = (0..nc).find(|&i| cross[i].1).unwrap_or(0);
+        // Each upward crossing starts an arc that ends at the next (cyclic) crossing.
         let mut n = 0;
-        let mut i = 0;
-        while i < nc {
-            let k = (first_up + i) % nc;
-            if cross[k].1 {
-                let kd = (first_up + i + 1) % nc;
-                let s = cross[k].0;
-                let mut e = cross[kd].0;
-                if e <= s {
-                    e += TAU;
-                }
-                starts[n] = s;
-                ends[n] = e;
+        for i in 0..nc {
+            if cross[i].1 {
+                starts[n] = cross[i].0;
+                ends[n] = cross[(i + 1) % nc].0;
                 n += 1;
-                i += 2;
-            } else {
-                i += 1;
             }
         }
         n
@@ -831,25 +873,14 @@ mod scratch_timing {
         use std::hint::black_box;
         use std::time::Instant;
         let n = 2_000_000;
-        let t0 = Instant::now();
         let mut acc = 0.0;
-        for i in 0..n {
-            let (s, c) = sin_cos_fast(black_box(i as f64 * 1e-6));
-            acc += s + c;
-        }
-        eprintln!(
-            "fast sincos {:.1} ns {acc}",
-            t0.elapsed().as_nanos() as f64 / n as f64
-        );
+        let geo = Geometry::new(0.55, -0.47);
         let t0 = Instant::now();
-        for i in 0..n {
-            let (s, c) = black_box(i as f64 * 1e-6).sin_cos();
-            acc += s + c;
+        for i in 0..2_000_000 {
+            let p = geo.point(black_box(-1.0 + 1e-6 * i as f64));
+            acc += p.film_weight * p.ct;
         }
-        eprintln!(
-            "std sincos {:.1} ns {acc}",
-            t0.elapsed().as_nanos() as f64 / n as f64
-        );
+        eprintln!("point {:.1} ns {acc}", t0.elapsed().as_nanos() as f64 / 2e6);
         let f = FastAverageShortFilm::new(Turbulence::new(TurbulenceModel::Laminar), 0.0, None)
             .unwrap();
         let m = 200_000;

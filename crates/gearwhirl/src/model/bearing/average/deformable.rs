@@ -1,0 +1,576 @@
+//! Level 2 (spec seed000 §5.6 last bullet, §5.9): the Level-1 film on a quasi-static,
+//! massless elastic bush (docs/theory-film-levels.md §4).
+//!
+//! On a fixed grid of n midpoints Θ_k the film is H̃_k + Δ_k with Δ = δ/C and
+//! δ_k = Σ_l D_kl (p̄_l + p_c,l), D circulant, D_kl = `row`\[(l − k) mod n\] \[m/Pa\]. The
+//! z-mean film pressure of the short-bearing parabola is ⅔ of the mid-plane value:
+//!
+//! ```text
+//! p_mid = (3/2)(μωL²/C²)·Π,   p̄ = ⅔ p_mid = (μωL²/C²)·Π = 4Π · F_B/(RL),
+//! Π = [Q]⁺ T/(φ_z H̃³),   p_c = κ_c F_{5/2}(H) · F_B/(RL),   F_B/(RL) = μωL²/(4C²)
+//! ```
+//!
+//! so in units of C and F_B/(RL): Δ_k = Σ_l d_{(l−k) mod n} P_l, P = 4Π + κ_c F_{5/2},
+//! d = D·μωL²/(4C³). The deformation enters the film thickness of Π and of every factor
+//! (A, φ_s′, φ_z, T, F_{5/2}); the wedge and squeeze terms of Q keep the rigid kinematics
+//! (the brief's "local film H̃ + δ/C"; ∂δ/∂Θ and ∂δ/∂t are neglected \[REC\], which makes
+//! the Winkler case a set of independent scalar equations).
+//!
+//! **Iteration** (per force evaluation, from Δ = 0): a relaxed Jacobi–Newton sweep
+//! Δ_k ← Δ_k + ω_r r_k/(1 − d₀ ∂P_k/∂H̃), r = D P(Δ) − Δ, with the exact derivative of the
+//! tabulated factors. For a Winkler bush (D diagonal) with ω_r = 1 this is Newton's method on
+//! each scalar equation. It stops when max|r| ≤ tol·max(max|DP|, 10⁻¹²) or after
+//! `max_sweeps` sweeps, and says which in [`CouplingStatus`].
+//!
+//! **Force.** F = F₁ + [S(Δ) − S(0)]: the fast Level-1 force F₁ of the rigid film plus the
+//! change of the grid's midpoint sum S caused by the deformation. Zero compliance gives
+//! F₁ exactly, and the midpoint rule's O(n⁻²) error applies to the deformation's effect only.
+//! Scratch lives in fixed stack arrays of [`MAX_GRID_POINTS`]: nothing is allocated.
+
+use super::fast::FastAverageShortFilm;
+use super::MixedFilm;
+use crate::error::InputError;
+use crate::model::bearing::turbulence::Turbulence;
+use std::f64::consts::TAU;
+
+/// Largest Level-2 grid (the size of the stack scratch arrays).
+pub const MAX_GRID_POINTS: usize = 256;
+
+/// Winkler (constrained-column) compliance t(1+ν)(1−2ν)/((1−ν)E) \[m/Pa\] of a bush of
+/// thickness t \[m\], Young's modulus E \[Pa\] and Poisson ratio ν ∈ [0, 0.5) (spec §5.6).
+pub fn winkler_compliance(
+    thickness_m: f64,
+    modulus_pa: f64,
+    poisson: f64,
+) -> Result<f64, InputError> {
+    crate::error::require_positive("bush.thickness_m", thickness_m)?;
+    crate::error::require_positive("bush.modulus_pa", modulus_pa)?;
+    if !(poisson.is_finite() && (0.0..0.5).contains(&poisson)) {
+        return Err(InputError::range("bush.poisson_ratio", poisson, "[0, 0.5)"));
+    }
+    Ok(thickness_m * (1.0 + poisson) * (1.0 - 2.0 * poisson) / ((1.0 - poisson) * modulus_pa))
+}
+
+/// The bush compliance on the Level-2 grid \[m/Pa\].
+#[derive(Debug, Clone, PartialEq)]
+pub enum BushCompliance {
+    /// Local (diagonal) compliance, e.g. [`winkler_compliance`].
+    Winkler(f64),
+    /// First row of a circulant n × n influence matrix, D_kl = row\[(l − k) mod n\]
+    /// (deformation at node k per unit pressure on cell l); its length sets n.
+    Circulant(Vec<f64>),
+}
+
+/// The p ↔ δ iteration settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingSettings {
+    /// Relaxation ω_r ∈ (0, 1] of the Newton-scaled sweep (1: Newton for a Winkler bush).
+    pub relaxation: f64,
+    /// Most sweeps per force evaluation (≥ 1).
+    pub max_sweeps: usize,
+    /// Relative tolerance on the deformation residual (> 0).
+    pub tolerance: f64,
+}
+
+impl Default for CouplingSettings {
+    /// ω_r = 1, at most 12 sweeps, tolerance 1e-8 (a Winkler bush converges in 3–6 sweeps).
+    fn default() -> Self {
+        CouplingSettings {
+            relaxation: 1.0,
+            max_sweeps: 12,
+            tolerance: 1e-8,
+        }
+    }
+}
+
+/// How the p ↔ δ iteration of one evaluation ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingStatus {
+    /// Sweeps made.
+    pub sweeps: usize,
+    /// Final max|r|/max(max|DP|, 1e-12).
+    pub residual: f64,
+    /// Whether the tolerance was reached.
+    pub converged: bool,
+}
+
+/// A Level-2 evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeformableForces {
+    /// Film force on the journal \[f_x, f_y\], units of F_B.
+    pub film: [f64; 2],
+    /// Asperity contact force on the journal \[f_x, f_y\], units of F_B.
+    pub contact: [f64; 2],
+    /// The coupling iteration's outcome.
+    pub status: CouplingStatus,
+}
+
+/// The Level-2 film: fast Level 1 plus a quasi-static elastic bush (module docs).
+#[derive(Debug, Clone)]
+pub struct DeformableShortFilm {
+    level1: FastAverageShortFilm,
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    /// Dimensionless compliance row d = D·μωL²/(4C³) (length n, or 1 for Winkler).
+    row: Vec<f64>,
+    settings: CouplingSettings,
+    pressure_unit_pa: f64,
+}
+
+impl DeformableShortFilm {
+    /// Level 2 on `points` grid points (32 ≤ n ≤ [`MAX_GRID_POINTS`]; a circulant row must
+    /// have this length) over the fast Level-1 film of `turbulence`, `reynolds` and `mixed`,
+    /// for a bearing of radial clearance C \[m\], length L \[m\], viscosity μ \[Pa·s\] and
+    /// spin ω \[rad/s\] (which set the pressure unit F_B/(RL) = μ|ω|L²/(4C²)).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        points: usize,
+        turbulence: Turbulence,
+        reynolds: f64,
+        mixed: Option<MixedFilm>,
+        compliance: BushCompliance,
+        clearance_m: f64,
+        length_m: f64,
+        viscosity_pa_s: f64,
+        spin_rad_s: f64,
+        settings: CouplingSettings,
+    ) -> Result<Self, InputError> {
+        if !(super::MIN_POINTS..=MAX_GRID_POINTS).contains(&points) {
+            return Err(InputError::range(
+                "model.bush_grid_points",
+                points as f64,
+                "32 to 256",
+            ));
+        }
+        crate::error::require_positive("parameters.radial_clearance_m", clearance_m)?;
+        crate::error::require_positive("parameters.bearing_length_m", length_m)?;
+        crate::error::require_positive("parameters.viscosity_pa_s", viscosity_pa_s)?;
+        crate::error::require_positive("spin_rad_s", spin_rad_s.abs())?;
+        if !(settings.relaxation > 0.0 && settings.relaxation <= 1.0) {
+            return Err(InputError::range(
+                "bush.relaxation",
+                settings.relaxation,
+                "(0, 1]",
+            ));
+        }
+        crate::error::require_positive("bush.tolerance", settings.tolerance)?;
+        if settings.max_sweeps == 0 {
+            return Err(InputError::range("bush.max_sweeps", 0.0, ">= 1"));
+        }
+        let pressure_unit_pa =
+            viscosity_pa_s * spin_rad_s.abs() * length_m * length_m / (4.0 * clearance_m.powi(2));
+        let to_dimensionless = pressure_unit_pa / clearance_m;
+        let row = match compliance {
+            BushCompliance::Winkler(c) => {
+                crate::error::require_non_negative("bush.compliance_m_per_pa", c)?;
+                vec![c * to_dimensionless]
+            }
+            BushCompliance::Circulant(r) => {
+                if r.len() != points {
+                    return Err(InputError::range(
+                        "bush.compliance_row",
+                        r.len() as f64,
+                        "a row as long as the grid (model.bush_grid_points)",
+                    ));
+                }
+                for &v in &r {
+                    crate::error::require_finite("bush.compliance_row", v)?;
+                }
+                if r[0] < 0.0 {
+                    return Err(InputError::range(
+                        "bush.compliance_row",
+                        r[0],
+                        "a diagonal entry >= 0",
+                    ));
+                }
+                r.iter().map(|v| v * to_dimensionless).collect()
+            }
+        };
+        let (cos, sin) = (0..points)
+            .map(|k| {
+                let th = TAU * (k as f64 + 0.5) / points as f64;
+                let (s, c) = th.sin_cos();
+                (c, s)
+            })
+            .unzip();
+        Ok(DeformableShortFilm {
+            level1: FastAverageShortFilm::new(turbulence, reynolds, mixed)?,
+            cos,
+            sin,
+            row,
+            settings,
+            pressure_unit_pa,
+        })
+    }
+
+    /// The pressure unit F_B/(RL) = μ|ω|L²/(4C²) \[Pa\] of the profiles.
+    pub fn pressure_unit_pa(&self) -> f64 {
+        self.pressure_unit_pa
+    }
+
+    /// Grid points n.
+    pub fn points(&self) -> usize {
+        self.cos.len()
+    }
+
+    /// The rigid-bush Level-1 film underneath.
+    pub fn level1(&self) -> &FastAverageShortFilm {
+        &self.level1
+    }
+
+    /// P = 4Π + κ_c F_{5/2} (film part, contact part) and dP/dH̃ at grid point k, film H̃.
+    #[inline(always)]
+    fn pressure(&self, h: f64, g: f64, w: f64) -> (f64, f64, f64) {
+        let (f, d) = self.level1.factors_with_derivative(h);
+        let q = f[0] * g + f[1] * w;
+        let ih3 = 1.0 / (h * h * h);
+        let (film, dfilm) = if q > 0.0 {
+            let dq = d[0] * g + d[1] * w;
+            (
+                4.0 * q * f[2] * ih3,
+                4.0 * ih3 * (dq * f[2] + q * (d[2] - 3.0 * f[2] / h)),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        (film, f[3], dfilm + d[3])
+    }
+
+    /// Solves the coupling at the state and writes the deformation Δ_k = δ_k/C and the z-mean
+    /// pressure P_k (film + contact, units of F_B/(RL); × [`Self::pressure_unit_pa`] for Pa)
+    /// into the first n entries of `deformation` and `pressure` (each at least n long).
+    pub fn profile(
+        &self,
+        x: f64,
+        y: f64,
+        xd: f64,
+        yd: f64,
+        deformation: &mut [f64],
+        pressure: &mut [f64],
+    ) -> CouplingStatus {
+        let n = self.points();
+        let mut film = [0.0; MAX_GRID_POINTS];
+        let mut contact = [0.0; MAX_GRID_POINTS];
+        let status = self.solve(x, y, xd, yd, &mut deformation[..n], &mut film, &mut contact);
+        for k in 0..n {
+            pressure[k] = film[k] + contact[k];
+        }
+        status
+    }
+
+    /// The coupling iteration; leaves Δ in `delta` and P (film, contact) at that Δ.
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &self,
+        x: f64,
+        y: f64,
+        xd: f64,
+        yd: f64,
+        delta: &mut [f64],
+        film: &mut [f64; MAX_GRID_POINTS],
+        contact: &mut [f64; MAX_GRID_POINTS],
+    ) -> CouplingStatus {
+        let n = self.points();
+        let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
+        let mut h0 = [0.0; MAX_GRID_POINTS];
+        let mut g = [0.0; MAX_GRID_POINTS];
+        let mut w = [0.0; MAX_GRID_POINTS];
+        for k in 0..n {
+            let (c, s) = (self.cos[k], self.sin[k]);
+            h0[k] = 1.0 - x * c - y * s;
+            g[k] = 0.5 * (by * c - bx * s);
+            w[k] = 0.5 * (y * c - x * s);
+            delta[k] = 0.0;
+        }
+        let mut slope = [0.0; MAX_GRID_POINTS];
+        let mut total = [0.0; MAX_GRID_POINTS];
+        let d0 = self.row[0];
+        let mut status = CouplingStatus {
+            sweeps: 0,
+            residual: f64::INFINITY,
+            converged: false,
+        };
+        loop {
+            for k in 0..n {
+                let (pf, pc, dp) = self.pressure(h0[k] + delta[k], g[k], w[k]);
+                film[k] = pf;
+                contact[k] = pc;
+                total[k] = pf + pc;
+                slope[k] = dp;
+            }
+            if status.sweeps == self.settings.max_sweeps {
+                break;
+            }
+            // r = D P − Δ (D P written into `slope`'s partner below).
+            let (mut rmax, mut tmax) = (0.0f64, 0.0f64);
+            let mut target = [0.0; MAX_GRID_POINTS];
+            if self.row.len() == 1 {
+                for k in 0..n {
+                    target[k] = d0 * total[k];
+                }
+            } else {
+                for (k, t) in target.iter_mut().enumerate().take(n) {
+                    // D_kl = row[(l − k) mod n].
+                    let (tail, head) = self.row.split_at(n - k);
+                    let mut acc = 0.0;
+                    for (r, p) in head.iter().zip(&total[..k]) {
+                        acc += r * p;
+                    }
+                    for (r, p) in tail.iter().zip(&total[k..n]) {
+                        acc += r * p;
+                    }
+                    *t = acc;
+                }
+            }
+            for k in 0..n {
+                rmax = rmax.max((target[k] - delta[k]).abs());
+                tmax = tmax.max(target[k].abs());
+            }
+            status.residual = rmax / tmax.max(1e-12);
+            if status.residual <= self.settings.tolerance {
+                status.converged = true;
+                break;
+            }
+            for k in 0..n {
+                let r = target[k] - delta[k];
+                let jac = 1.0 - d0 * slope[k];
+                // Keep the film open (Δ ≥ −H̃/2) whatever the signs of the row.
+                delta[k] =
+                    (delta[k] + self.settings.relaxation * r / jac.max(1e-12)).max(-h0[k] * 0.5);
+            }
+            status.sweeps += 1;
+        }
+        status
+    }
+
+    /// Film and contact forces on the journal (units of F_B, unit positive spin, state in
+    /// units of C) with the coupling status.
+    pub fn evaluate(&self, x: f64, y: f64, xd: f64, yd: f64) -> DeformableForces {
+        let rigid = self.level1.evaluate(x, y, xd, yd);
+        let n = self.points();
+        let mut delta = [0.0; MAX_GRID_POINTS];
+        let mut film = [0.0; MAX_GRID_POINTS];
+        let mut contact = [0.0; MAX_GRID_POINTS];
+        let status = self.solve(x, y, xd, yd, &mut delta[..n], &mut film, &mut contact);
+        // S(Δ) − S(0): the grid sum of the deformed minus the rigid pressures.
+        let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
+        let mut df = [0.0; 2];
+        let mut dc = [0.0; 2];
+        if delta[..n].iter().any(|&d| d != 0.0) {
+            for k in 0..n {
+                let (c, s) = (self.cos[k], self.sin[k]);
+                let h0 = 1.0 - x * c - y * s;
+                let (pf0, pc0, _) =
+                    self.pressure(h0, 0.5 * (by * c - bx * s), 0.5 * (y * c - x * s));
+                let (ef, ec) = (film[k] - pf0, contact[k] - pc0);
+                df[0] -= ef * c;
+                df[1] -= ef * s;
+                dc[0] -= ec * c;
+                dc[1] -= ec * s;
+            }
+        }
+        let wt = TAU / n as f64;
+        DeformableForces {
+            film: [rigid.film[0] + df[0] * wt, rigid.film[1] + df[1] * wt],
+            contact: [rigid.contact[0] + dc[0] * wt, rigid.contact[1] + dc[1] * wt],
+            status,
+        }
+    }
+
+    /// The total force (film + contact), units of F_B.
+    pub fn force_unit_spin(&self, x: f64, y: f64, xd: f64, yd: f64) -> [f64; 2] {
+        let r = self.evaluate(x, y, xd, yd);
+        [r.film[0] + r.contact[0], r.film[1] + r.contact[1]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::mixed::{AsperityContact, ContactFactor, Roughness};
+    use super::super::super::turbulence::TurbulenceModel;
+    use super::super::fast::exact_factors;
+    use super::*;
+
+    const C: f64 = 1e-4;
+    const L: f64 = 0.05;
+    const MU: f64 = 1e-3;
+    const OMEGA: f64 = 100.0;
+
+    fn rough() -> MixedFilm {
+        let r = Roughness::new(0.0, 0.03 * C, 1.0, 1.0).unwrap();
+        let a = AsperityContact::new(0.055, 0.001, 15e6).unwrap();
+        MixedFilm::new(r, C, L, MU, OMEGA, ContactFactor::WuZheng, Some(a)).unwrap()
+    }
+
+    fn film(compliance: BushCompliance, settings: CouplingSettings) -> DeformableShortFilm {
+        let t = Turbulence::new(TurbulenceModel::NgPan);
+        DeformableShortFilm::new(
+            144,
+            t,
+            2000.0,
+            Some(rough()),
+            compliance,
+            C,
+            L,
+            MU,
+            OMEGA,
+            settings,
+        )
+        .unwrap()
+    }
+
+    /// Oracle: with zero compliance (Winkler 0 and an all-zero circulant row) the deformation
+    /// is identically 0 and Level 2 returns the fast Level-1 forces bit for bit (tolerance:
+    /// equality), converged in 0 sweeps.
+    #[test]
+    fn zero_compliance_is_level_one_exactly() {
+        let states = [
+            [0.6, -0.3, 0.05, 0.1],
+            [-0.85, 0.1, 0.0, 0.0],
+            [0.2, 0.9, -0.1, 0.02],
+        ];
+        for c in [
+            BushCompliance::Winkler(0.0),
+            BushCompliance::Circulant(vec![0.0; 144]),
+        ] {
+            let f = film(c, CouplingSettings::default());
+            for [x, y, xd, yd] in states {
+                let r = f.evaluate(x, y, xd, yd);
+                let (lf, lc) = f.level1().forces_unit_spin(x, y, xd, yd);
+                assert_eq!((r.film, r.contact), (lf, lc));
+                assert!(r.status.converged && r.status.sweeps == 0, "{:?}", r.status);
+            }
+        }
+    }
+
+    /// Oracle: in the Winkler case each grid point is an independent scalar equation
+    /// Δ = d₀ P(H̃₀ + Δ) with P = 4[Q]⁺T/(φ_z H³) + κ_c F_{5/2} from the exact factor functions
+    /// (not the table), solved here by Newton with a central-difference slope to 1e-14.
+    /// The Level-2 deformation agrees within 1e-6 of max Δ (the table's interpolation error,
+    /// ~1e-8 relative, amplified by the coupling's condition), at ε = 0.8 static and at a
+    /// moving state, converged in at most 8 sweeps.
+    #[test]
+    fn winkler_deformation_matches_the_pointwise_scalar_fixed_point() {
+        let compliance = 1.0e-10; // m/Pa, softer than half the nitrile bush of spec §5.6
+        let f = film(
+            BushCompliance::Winkler(compliance),
+            CouplingSettings::default(),
+        );
+        let d0 = compliance * MU * OMEGA * L * L / (4.0 * C.powi(3));
+        let t = Turbulence::new(TurbulenceModel::NgPan);
+        let m = rough();
+        let p_exact = |h: f64, g: f64, w: f64| {
+            let [a, b, c, k] = exact_factors(h, &t, 2000.0, Some(&m));
+            4.0 * (a * g + b * w).max(0.0) * c / (h * h * h) + k
+        };
+        for [x, y, xd, yd] in [[0.8, 0.0, 0.0, 0.0], [0.5, -0.6, 0.05, -0.08]] {
+            let mut delta = [0.0; 144];
+            let mut pres = [0.0; 144];
+            let st = f.profile(x, y, xd, yd, &mut delta, &mut pres);
+            assert!(st.converged && st.sweeps <= 8, "{st:?}");
+            let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
+            let dmax = delta.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+            assert!(dmax > 0.05, "the test needs a visible deformation: {dmax}");
+            for k in 0..144 {
+                let th = TAU * (k as f64 + 0.5) / 144.0;
+                let (s, c) = th.sin_cos();
+                let (h0, g, w) = (
+                    1.0 - x * c - y * s,
+                    0.5 * (by * c - bx * s),
+                    0.5 * (y * c - x * s),
+                );
+                let mut z = 0.0;
+                for _ in 0..100 {
+                    let r = z - d0 * p_exact(h0 + z, g, w);
+                    let e = 1e-7;
+                    let dr = 1.0
+                        - d0 * (p_exact(h0 + z + e, g, w) - p_exact(h0 + z - e, g, w)) / (2.0 * e);
+                    let step = r / dr;
+                    z -= step;
+                    if step.abs() < 1e-14 {
+                        break;
+                    }
+                }
+                assert!(
+                    (delta[k] - z).abs() < 1e-6 * dmax,
+                    "k = {k}: {} vs oracle {z}",
+                    delta[k]
+                );
+            }
+        }
+    }
+
+    /// Oracle: monotonicity of the physics. At fixed position (ε = 0.8, at rest) a softer
+    /// Winkler bush (compliance 0, 2e-11, 1e-10 m/Pa) opens the film where the pressure is
+    /// high, so the peak pressure and the load both fall strictly; a dense circulant row whose
+    /// diagonal is the Winkler value and whose neighbours share half of it behaves the same
+    /// way (its load lies below the rigid bush's).
+    #[test]
+    fn a_softer_bush_lowers_the_peak_pressure_and_the_force() {
+        let (x, y) = (0.8, 0.0);
+        let mut last = (f64::INFINITY, f64::INFINITY);
+        for c in [0.0, 2e-11, 1e-10] {
+            let f = film(BushCompliance::Winkler(c), CouplingSettings::default());
+            let mut d = [0.0; 144];
+            let mut p = [0.0; 144];
+            let st = f.profile(x, y, 0.0, 0.0, &mut d, &mut p);
+            assert!(st.converged);
+            let peak = p.iter().fold(0.0f64, |a, &b| a.max(b));
+            let v = f.force_unit_spin(x, y, 0.0, 0.0);
+            let load = v[0].hypot(v[1]);
+            eprintln!("compliance {c:e}: peak {peak:.4} F_B/(RL), load {load:.4} F_B");
+            assert!(
+                peak < last.0 && load < last.1,
+                "{c}: {peak} {load} vs {last:?}"
+            );
+            last = (peak, load);
+        }
+        let mut row = vec![0.0; 144];
+        row[0] = 5e-11;
+        row[1] = 1.25e-11;
+        row[143] = 1.25e-11;
+        let dense = film(BushCompliance::Circulant(row), CouplingSettings::default());
+        let r = dense.evaluate(x, y, 0.0, 0.0);
+        assert!(r.status.converged, "{:?}", r.status);
+        let rigid = dense.level1().force_unit_spin(x, y, 0.0, 0.0);
+        let (a, b) = (r.film[0] + r.contact[0], r.film[1] + r.contact[1]);
+        assert!(a.hypot(b) < rigid[0].hypot(rigid[1]));
+    }
+
+    /// A single sweep on a soft bush cannot reach 1e-8: the status says so (not converged,
+    /// one sweep, the residual above the tolerance). Bad inputs name their fields.
+    #[test]
+    fn status_and_bad_input() {
+        let s = CouplingSettings {
+            max_sweeps: 1,
+            ..CouplingSettings::default()
+        };
+        let f = film(BushCompliance::Winkler(1e-10), s);
+        let r = f.evaluate(0.8, 0.0, 0.0, 0.0);
+        assert!(!r.status.converged && r.status.sweeps == 1 && r.status.residual > 1e-8);
+        let t = Turbulence::new(TurbulenceModel::Laminar);
+        let bad = |pts: usize, c: BushCompliance, s: CouplingSettings| {
+            DeformableShortFilm::new(pts, t, 0.0, None, c, C, L, MU, OMEGA, s)
+                .unwrap_err()
+                .to_string()
+        };
+        let d = CouplingSettings::default();
+        assert!(bad(300, BushCompliance::Winkler(0.0), d).contains("model.bush_grid_points"));
+        assert!(
+            bad(64, BushCompliance::Circulant(vec![0.0; 60]), d).contains("bush.compliance_row")
+        );
+        assert!(bad(64, BushCompliance::Winkler(-1.0), d).contains("bush.compliance_m_per_pa"));
+        let s = CouplingSettings {
+            relaxation: 1.5,
+            ..d
+        };
+        assert!(bad(64, BushCompliance::Winkler(0.0), s).contains("bush.relaxation"));
+        assert!(winkler_compliance(0.01, 7.8e6, 0.5)
+            .unwrap_err()
+            .to_string()
+            .contains("bush.poisson_ratio"));
+        // Spec §5.6: a 10 mm nitrile bush (E = 7.8 MPa, ν = 0.47) has ≈ 2e-10 m/Pa.
+        let w = winkler_compliance(0.01, 7.8e6, 0.47).unwrap();
+        assert!((1.5e-10..2.5e-10).contains(&w), "{w}");
+    }
+}
