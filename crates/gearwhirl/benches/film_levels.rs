@@ -15,7 +15,10 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented public function.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gearwhirl::model::bearing::average::{AverageShortFilm, FastAverageShortFilm, MixedFilm};
+use gearwhirl::model::bearing::average::{
+    AverageShortFilm, BushCompliance, CouplingSettings, DeformableShortFilm, FastAverageShortFilm,
+    MixedFilm,
+};
 use gearwhirl::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
 use gearwhirl::model::bearing::short::capone_force;
 use gearwhirl::model::bearing::turbulence::{Turbulence, TurbulenceModel};
@@ -54,6 +57,35 @@ fn benches(c: &mut Criterion) {
         ),
     ] {
         let f = FastAverageShortFilm::new(t, re, m).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| f.force_unit_spin(black_box(x), black_box(y), black_box(xd), black_box(yd)))
+        });
+    }
+    let mut row = vec![0.0; 144];
+    for (j, r) in row.iter_mut().enumerate() {
+        // A smooth, decaying influence row (neighbours share the load), symmetric in j.
+        let d = j.min(144 - j) as f64;
+        *r = 2e-11 * (-d / 3.0).exp();
+    }
+    for (name, c) in [
+        ("level2_winkler_144", BushCompliance::Winkler(5e-11)),
+        ("level2_dense_144", BushCompliance::Circulant(row)),
+    ] {
+        let f = DeformableShortFilm::new(
+            144,
+            ng,
+            3000.0,
+            Some(rough(true)),
+            c,
+            1e-4,
+            0.05,
+            1e-3,
+            100.0,
+            CouplingSettings::default(),
+        )
+        .unwrap();
+        let st = f.evaluate(x, y, xd, yd).status;
+        eprintln!("{name}: {st:?}");
         group.bench_function(name, |b| {
             b.iter(|| f.force_unit_spin(black_box(x), black_box(y), black_box(xd), black_box(yd)))
         });

@@ -863,54 +863,101 @@ mod tests {
             eprintln!("{name}: worst {worst:.2e}");
         }
     }
-}
-#[cfg(test)]
-mod scratch_timing {
-    use super::*;
+
+    /// Oracle: smoothness (the brief's C¹ requirement). Central differences of the force with
+    /// steps 1e-4 and 1e-5 in each of x, y, x′, y′ agree within 1e-5 of the derivative's
+    /// size plus the force's (truncation O(h²f‴) ≈ 1e-8·f‴, measured ≤ 2e-6 at ε = 0.9,
+    /// round-off ~1e-11/h) — a kink inside the stencil (as the
+    /// midpoint rule has wherever a node crosses the rupture) would make them differ by the
+    /// jump of the slope. States: at rest (the rupture and reformation angles sit at the film
+    /// extrema, where the arcs are split, so x′ and y′ move them across splits), a state whose
+    /// film minimum is just above the Φ_s branch H = 5 (σ/C = 0.02, ε = 0.899) and random
+    /// states, for a rough film with contact and turbulence and for a smooth turbulent film.
     #[test]
-    #[ignore]
-    fn scratch_timing() {
-        use std::hint::black_box;
-        use std::time::Instant;
-        let n = 2_000_000;
-        let mut acc = 0.0;
-        let geo = Geometry::new(0.55, -0.47);
-        let t0 = Instant::now();
-        for i in 0..2_000_000 {
-            let p = geo.point(black_box(-1.0 + 1e-6 * i as f64));
-            acc += p.film_weight * p.ct;
+    fn fast_film_is_smooth_across_the_rupture_and_the_splits() {
+        let settings = settings();
+        let mut rng = SplitMix64::new(0xFA57_0003);
+        let mut states = vec![
+            [0.8, 0.0, 0.0, 0.0],
+            [0.6 * 0.7f64.cos(), 0.6 * 0.7f64.sin(), 0.0, 0.0],
+            [0.899, 0.0, 0.01, 0.02],
+        ];
+        states.extend((0..6).map(|_| state(&mut rng)));
+        for idx in [0usize, 3, 2] {
+            let (name, t, re, m) = settings[idx];
+            let f = FastAverageShortFilm::new(t, re, m).unwrap();
+            for s in &states {
+                let scale = {
+                    let v = f.force_unit_spin(s[0], s[1], s[2], s[3]);
+                    v[0].hypot(v[1]) + 1.0
+                };
+                for var in 0..4 {
+                    let d = |h: f64| {
+                        let (mut a, mut b) = (*s, *s);
+                        a[var] += h;
+                        b[var] -= h;
+                        let (fa, fb) = (
+                            f.force_unit_spin(a[0], a[1], a[2], a[3]),
+                            f.force_unit_spin(b[0], b[1], b[2], b[3]),
+                        );
+                        [(fa[0] - fb[0]) / (2.0 * h), (fa[1] - fb[1]) / (2.0 * h)]
+                    };
+                    let (d1, d2) = (d(1e-4), d(1e-5));
+                    let e = (d1[0] - d2[0]).hypot(d1[1] - d2[1]) / (d2[0].hypot(d2[1]) + scale);
+                    assert!(
+                        e < 1e-5,
+                        "{name} at {s:?}, variable {var}: {d1:?} vs {d2:?}"
+                    );
+                }
+            }
         }
-        eprintln!("point {:.1} ns {acc}", t0.elapsed().as_nanos() as f64 / 2e6);
-        let f = FastAverageShortFilm::new(Turbulence::new(TurbulenceModel::Laminar), 0.0, None)
-            .unwrap();
-        let m = 200_000;
-        let t0 = Instant::now();
-        for i in 0..m {
-            let v = f.force_unit_spin(
-                black_box(0.55),
-                black_box(-0.47),
-                black_box(0.08 + 1e-9 * i as f64),
-                black_box(0.11),
-            );
-            acc += v[0];
-        }
-        eprintln!(
-            "fast smooth {:.1} ns {acc}",
-            t0.elapsed().as_nanos() as f64 / m as f64
+    }
+
+    /// Oracle: the 65 536-point midpoint reference, which handles any sign pattern of Q. At a
+    /// half-frequency whirl (x′ = −y/2, y′ = x/2, so X = Y = 0 and g ≡ 0) on a rough film with
+    /// σ/C = 0.2 and ε = 0.9, Q = φ_s′(H)·w changes sign four times (φ_s′ changes sign at the
+    /// maximum of Φ_s, H ≈ 1.1): two pressure arcs, integrated within [`REFERENCE_REL_TOL`],
+    /// and the evaluation is counted as irregular. A smooth film there carries no force.
+    #[test]
+    fn films_with_two_pressure_arcs_are_integrated_and_counted() {
+        let m = mixed(0.2, 1.0, false, ContactFactor::WuZheng);
+        let f = FastAverageShortFilm::new(laminar(), 0.0, Some(m)).unwrap();
+        let reference = AverageShortFilm::new(REFERENCE_POINTS, laminar(), 0.0, Some(m)).unwrap();
+        let (x, y) = (0.9 * 0.4f64.cos(), 0.9 * 0.4f64.sin());
+        let (xd, yd) = (-0.5 * y, 0.5 * x);
+        let r = f.evaluate(x, y, xd, yd);
+        let want = reference.force_unit_spin(x, y, xd, yd);
+        assert_eq!(r.arcs, 2);
+        assert_eq!(f.irregular_evaluations(), 1);
+        let e = rel_err(
+            [r.film[0] + r.contact[0], r.film[1] + r.contact[1]],
+            want,
+            FLOOR,
         );
-        let t0 = Instant::now();
-        for i in 0..m {
-            let v = crate::model::bearing::short::capone_force(
-                black_box(0.55),
-                black_box(-0.47),
-                black_box(0.08 + 1e-9 * i as f64),
-                black_box(0.11),
-            );
-            acc += v[0];
-        }
-        eprintln!(
-            "capone {:.1} ns {acc}",
-            t0.elapsed().as_nanos() as f64 / m as f64
-        );
+        assert!(e < REFERENCE_REL_TOL, "{r:?} vs {want:?}: {e}");
+        let smooth = FastAverageShortFilm::new(laminar(), 0.0, None).unwrap();
+        assert_eq!(smooth.force_unit_spin(x, y, xd, yd), [0.0, 0.0]);
+    }
+
+    /// Bad input names its field: a negative Reynolds number, a hand-built rough film with a
+    /// non-positive σ/C or a negative contact scale.
+    #[test]
+    fn bad_input_names_the_field() {
+        let e = FastAverageShortFilm::new(laminar(), -1.0, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("reynolds"), "{e}");
+        let mut m = mixed(0.02, 1.0, true, ContactFactor::WuZheng);
+        m.sigma_over_clearance = 0.0;
+        let e = FastAverageShortFilm::new(laminar(), 0.0, Some(m))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("roughness.sigma_over_clearance"), "{e}");
+        let mut m = mixed(0.02, 1.0, true, ContactFactor::WuZheng);
+        m.contact_scale = -1.0;
+        let e = FastAverageShortFilm::new(laminar(), 0.0, Some(m))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("roughness.contact_scale"), "{e}");
     }
 }
