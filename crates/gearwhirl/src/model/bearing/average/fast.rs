@@ -10,7 +10,7 @@
 //!   integrand becomes a trigonometric polynomial of degree 2 in γ, with no peak at the film
 //!   minimum however large ε is. The quadrature runs in u = tan(γ/4) ∈ [−1, 1], where
 //!   cos γ, sin γ and dγ/du are rational (one division per node, no trigonometric call).
-//! - **Arcs.** The Gümbel condition integrates [Q]⁺, which has kinks where Q = 0. A smooth
+//! - **Arcs.** The Gümbel condition integrates \[Q\]⁺, which has kinks where Q = 0. A smooth
 //!   film (no shear flow, b ≡ 0) has Q = A(H)·g, A > 0, g = ½(Y cos Θ − X sin Θ), so the
 //!   pressure arc is Θ ∈ (β − π, β) with β = atan2(Y, X), in closed form. With shear flow
 //!   (b = φ_s′ ≢ 0) Q = A g + φ_s′ w, w = ½(y cos Θ − x sin Θ), is sampled at
