@@ -31,8 +31,8 @@ use crate::model::bearing::finite_film::FiniteFilmSettings;
 use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use crate::model::bearing::FilmLaw;
 use crate::model::water_gear_rotor::{
-    AsperitySettings, FilmSettings, LineOfAction, MeshStiffness, NaturalFrequency, Options,
-    Parameters, RoughFilmSettings, Torsion, WaterGearRotor, STATES,
+    AsperitySettings, BushModel, BushSettings, FilmSettings, LineOfAction, MeshStiffness,
+    NaturalFrequency, Options, Parameters, RoughFilmSettings, Torsion, WaterGearRotor, STATES,
 };
 use crate::model::water_gear_rotor_extended::{
     ExtendedVariants, PinionRotor, RotorLayout, TwoStationRotor, WaterGearRotorExtended,
@@ -91,6 +91,9 @@ pub enum FilmLawName {
     /// shear flow, local turbulence, asperity contact), settings in `[film]`.
     #[serde(rename = "level-1")]
     Level1,
+    /// Level 2: Level 1 plus the quasi-static elastic bush (`film.bush_*`).
+    #[serde(rename = "level-2")]
+    Level2,
     /// The finite-length Reynolds solver, tabulated over (ε, α); settings in `[film]`.
     Finite,
 }
@@ -133,6 +136,30 @@ pub struct RawFilm {
     pub table_directions: usize,
     /// Largest tabulated eccentricity (a run beyond it stops, reported as out of range).
     pub table_max_eccentricity: f64,
+    /// Level-2 bush compliance: `winkler` (default) or `influence` (finite-element annulus).
+    pub bush_model: BushModelName,
+    /// Bush Young's modulus E \[Pa\].
+    pub bush_modulus_pa: f64,
+    /// Bush Poisson ratio ν, in (−1, 0.5).
+    pub bush_poisson: f64,
+    /// Bush wall thickness t \[m\].
+    pub bush_thickness_m: f64,
+    /// Relaxation of the p ↔ δ sweeps, in (0, 1].
+    pub bush_relaxation: f64,
+    /// Most p ↔ δ sweeps per force evaluation.
+    pub bush_max_sweeps: usize,
+    /// Relative tolerance of the p ↔ δ iteration (not reached: the run stops).
+    pub bush_tolerance: f64,
+}
+
+/// Bush compliance model names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BushModelName {
+    /// Winkler / constrained column.
+    Winkler,
+    /// Finite-element influence coefficients.
+    Influence,
 }
 
 impl Default for RawFilm {
@@ -157,6 +184,13 @@ impl Default for RawFilm {
             table_eccentricities: f.finite.table_eccentricities,
             table_directions: f.finite.table_directions,
             table_max_eccentricity: f.finite.max_eccentricity,
+            bush_model: BushModelName::Winkler,
+            bush_modulus_pa: f.bush.modulus_pa,
+            bush_poisson: f.bush.poisson,
+            bush_thickness_m: f.bush.thickness_m,
+            bush_relaxation: f.bush.relaxation,
+            bush_max_sweeps: f.bush.max_sweeps,
+            bush_tolerance: f.bush.tolerance,
         }
     }
 }
@@ -186,6 +220,18 @@ impl RawFilm {
                 table_eccentricities: self.table_eccentricities,
                 table_directions: self.table_directions,
                 max_eccentricity: self.table_max_eccentricity,
+            },
+            bush: BushSettings {
+                model: match self.bush_model {
+                    BushModelName::Winkler => BushModel::Winkler,
+                    BushModelName::Influence => BushModel::Influence,
+                },
+                modulus_pa: self.bush_modulus_pa,
+                poisson: self.bush_poisson,
+                thickness_m: self.bush_thickness_m,
+                relaxation: self.bush_relaxation,
+                max_sweeps: self.bush_max_sweeps,
+                tolerance: self.bush_tolerance,
             },
         }
     }
@@ -956,6 +1002,7 @@ impl RawStudy {
                 FilmLawName::ShortPiFilm => FilmLaw::ShortPiFilm,
                 FilmLawName::LongPiFilm => FilmLaw::LongPiFilm,
                 FilmLawName::Level1 => FilmLaw::Level1,
+                FilmLawName::Level2 => FilmLaw::Level2,
                 FilmLawName::Finite => FilmLaw::Finite,
             },
             film: self.film.settings(),

@@ -53,9 +53,9 @@ fn monomorphised_and_runtime_models_agree_bit_for_bit() {
 }
 
 /// Oracle: spec §5.5 ("with φ = 1, A = 1 and T = 1 this reduces exactly to §5.2(a)"). A
-/// Level-1 model with a smooth laminar film at 4096 quadrature points has the right-hand side
-/// of the Level-0 Capone model with laminar flow, to 1e-4 relative on the journal
-/// accelerations (the quadrature error is ~2e-5 of the film force, which dominates them).
+/// Level-1 model with a smooth laminar film (the fast arc-wise Gauss–Legendre law, within
+/// 1e-11 of Capone on its own) has the right-hand side of the Level-0 Capone model with
+/// laminar flow, to 1e-8 relative on the journal accelerations.
 /// With local Ng–Pan turbulence instead, the Level-1 model differs from the Level-0 model with
 /// the global factor T(Re) by more than 1 % at this ε ≈ 0.45 (the thin film is less
 /// turbulent) but by less than 30 % (T varies by (1 ± ε)^0.96 around the mean).
@@ -70,7 +70,6 @@ fn level1_smooth_laminar_is_level0() {
     let level1 = Options {
         film_law: FilmLaw::Level1,
         film: FilmSettings {
-            quadrature_points: 4096,
             rough: None,
             ..FilmSettings::default()
         },
@@ -81,7 +80,7 @@ fn level1_smooth_laminar_is_level0() {
     assert_eq!(m1.station().law().name(), "level-1");
     let z = state(&m0);
     let e = journal_rel_err(&rhs(&m1, &z), &rhs(&m0, &z));
-    assert!(e < 1e-4, "smooth laminar Level 1 vs Level 0: {e}");
+    assert!(e < 1e-8, "smooth laminar Level 1 vs Level 0: {e}");
 
     let turbulent0 = WaterGearRotor::new(&p, &Options::default(), 1.3).unwrap();
     let turbulent1 = WaterGearRotor::new(
@@ -132,6 +131,57 @@ fn finite_film_short_limit_is_capone() {
     assert!(e < 0.05, "finite L/D = 1/8 vs Capone: {e}");
 }
 
+/// Oracle: Level 2 reduces to Level 1 for a rigid bush. With E = 10¹⁸ Pa (compliance
+/// ~10⁻²⁰ m/Pa, deformations ~10⁻¹⁰ C) the Level-2 model's journal accelerations equal the
+/// Level-1 model's to 1e-8 relative, for Winkler and for the finite-element influence
+/// coefficients; the spec's nitrile bush (E = 7.8 MPa) changes them by more than 1 % and
+/// softens the film (the journal force falls), at the same state.
+#[test]
+fn level2_with_a_rigid_bush_is_level1() {
+    use gearwhirl::model::water_gear_rotor::BushModel;
+    let p = Parameters::default();
+    let level1 = Options {
+        film_law: FilmLaw::Level1,
+        ..Options::default()
+    };
+    let m1 = WaterGearRotor::new(&p, &level1, 1.3).unwrap();
+    let z = state(&m1);
+    let r1 = rhs(&m1, &z);
+    for model in [BushModel::Winkler, BushModel::Influence] {
+        let mut o = Options {
+            film_law: FilmLaw::Level2,
+            ..level1
+        };
+        o.film.bush.model = model;
+        o.film.bush.modulus_pa = 1e18;
+        let stiff = WaterGearRotor::new(&p, &o, 1.3).unwrap();
+        assert_eq!(stiff.station().law().name(), "level-2");
+        let e = journal_rel_err(&rhs(&stiff, &z), &r1);
+        assert!(e < 1e-8, "{model:?}, rigid bush: {e}");
+        o.film.bush.modulus_pa = 7.8e6;
+        let soft = WaterGearRotor::new(&p, &o, 1.3).unwrap();
+        let kin = gearwhirl::model::bearing::film::JournalKinematics::unit_spin(
+            z[2] - z[0],
+            z[3] - z[1],
+            z[STATES / 2 + 2] - z[STATES / 2],
+            z[STATES / 2 + 3] - z[STATES / 2 + 1],
+        );
+        let e = soft.station().law().evaluate(&kin);
+        assert!(e.status.is_converged(), "{model:?}: {e:?}");
+        let f1 = m1.station().law().force(&kin);
+        assert!(
+            e.force[0].hypot(e.force[1]) < f1[0].hypot(f1[1]),
+            "{model:?}: soft {:?} vs rigid {f1:?}",
+            e.force
+        );
+        let de = journal_rel_err(&rhs(&soft, &z), &r1);
+        assert!(
+            de > 0.01,
+            "{model:?}: nitrile bush changes the film by {de}"
+        );
+    }
+}
+
 /// Bad film settings are errors naming their `film.` key, at load, before anything runs.
 #[test]
 fn bad_film_settings_name_their_key() {
@@ -141,10 +191,15 @@ fn bad_film_settings_name_their_key() {
         ("film.composite_modulus_pa", "-1"),
         ("film.finite_cavitation", "jfo"),
         ("film.table_max_eccentricity", "1.2"),
+        ("film.bush_poisson", "0.5"),
+        ("film.bush_thickness_m", "0"),
+        ("film.bush_relaxation", "1.5"),
     ];
     for (key, value) in cases {
         let law = if key.contains("finite") || key.contains("table") {
             "finite"
+        } else if key.contains("quadrature") || key.contains("bush_") {
+            "level-2"
         } else {
             "level-1"
         };
@@ -184,10 +239,9 @@ mod gear_pair {
     }
 
     /// Oracle: the seed-001 bearing law is selectable. A Level-1 film with a smooth bush and
-    /// laminar flow is the Capone law (spec §5.5 reduction) up to the 144-point midpoint
-    /// error (≤ 5e-3 of the force, the n⁻² error of the kinked integrand at ε ≈ 0.5), for
-    /// both journals (which turn at different speeds and in opposite senses), at a moving
-    /// state.
+    /// laminar flow is the Capone law (spec §5.5 reduction; the fast rule is within 1e-11 of
+    /// it) to 1e-8 of the force, for both journals (which turn at different speeds and in
+    /// opposite senses), at a moving state.
     #[test]
     fn level1_smooth_laminar_is_capone_on_both_journals() {
         let op = OperatingPoint::default();
@@ -200,7 +254,7 @@ mod gear_pair {
         let (a, b) = (level1.bearing_forces(&q, &v), capone.bearing_forces(&q, &v));
         for k in 0..2 {
             let e = (a[k][0] - b[k][0]).hypot(a[k][1] - b[k][1]) / b[k][0].hypot(b[k][1]);
-            assert!(e < 5e-3, "journal {k}: {:?} vs {:?} ({e})", a[k], b[k]);
+            assert!(e < 1e-8, "journal {k}: {:?} vs {:?} ({e})", a[k], b[k]);
         }
     }
 

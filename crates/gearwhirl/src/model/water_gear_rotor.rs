@@ -13,7 +13,10 @@
 //! The dimensionless equations are written out in `docs/theory.md` exactly as implemented here;
 //! every group is recomputed from the dimensional parameters at each speed ratio `s`.
 
-use super::bearing::average::{AverageShortFilm, MixedFilm};
+use super::bearing::average::{
+    BushCompliance, CouplingSettings, DeformableShortFilm, FastAverageShortFilm, MixedFilm,
+};
+use super::bearing::bush::{AnnulusMesh, BushError, BushMaterial, CirculantCompliance};
 use super::bearing::film::{self, Film, FilmForceLaw, LongPiFilm};
 use super::bearing::finite_film::{FiniteFilmSettings, FiniteFilmTable};
 use super::bearing::long::long_to_short_units;
@@ -558,15 +561,65 @@ impl Default for RoughFilmSettings {
     }
 }
 
-/// Settings of the Level-1 film law (`[film]` in a study file); ignored by the Level-0 laws.
+/// How the bush compliance of a Level-2 film is computed (spec §5.6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BushModel {
+    /// Winkler / constrained column δ = t(1+ν)(1−2ν)/((1−ν)E)·p (local).
+    #[default]
+    Winkler,
+    /// Influence coefficients of a plane-strain finite-element annulus in a rigid housing
+    /// ([`super::bearing::bush::CirculantCompliance::from_fe`]), applied to the z-mean pressure.
+    Influence,
+}
+
+/// The elastic bush of a Level-2 film (defaults spec §11: nitrile, E = 7.8 MPa, ν = 0.47,
+/// t = 10 mm; the p ↔ δ iteration of each force evaluation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BushSettings {
+    /// Compliance model.
+    pub model: BushModel,
+    /// Young's modulus E \[Pa\].
+    pub modulus_pa: f64,
+    /// Poisson ratio ν, in (−1, 0.5).
+    pub poisson: f64,
+    /// Wall thickness t \[m\].
+    pub thickness_m: f64,
+    /// Relaxation of the Newton-scaled sweep, in (0, 1].
+    pub relaxation: f64,
+    /// Most sweeps per force evaluation.
+    pub max_sweeps: usize,
+    /// Relative tolerance on the deformation residual; a force evaluation that does not reach
+    /// it is reported as not converged (the run stops, never integrates it).
+    pub tolerance: f64,
+}
+
+impl Default for BushSettings {
+    fn default() -> Self {
+        BushSettings {
+            model: BushModel::Winkler,
+            modulus_pa: 7.8e6,
+            poisson: 0.47,
+            thickness_m: 0.01,
+            relaxation: 1.0,
+            max_sweeps: 30,
+            tolerance: 1e-6,
+        }
+    }
+}
+
+/// Settings of the Level-1 and Level-2 film laws and of the finite film (`[film]` in a study
+/// file); ignored by the Level-0 laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilmSettings {
-    /// Midpoint-rule points of the circumferential quadrature (≥ 32; spec §5.9: 120–180).
+    /// Points of the Level-2 circumferential grid (32–256; spec §5.9: 120–180); Level 1 uses
+    /// the arc-wise Gauss–Legendre rule and needs none.
     pub quadrature_points: usize,
     /// The rough film (`None`: smooth surfaces, flow factors 1, no contact).
     pub rough: Option<RoughFilmSettings>,
     /// The finite-length film table (`model.film_law = "finite"`).
     pub finite: FiniteFilmSettings,
+    /// The elastic bush (`model.film_law = "level-2"`).
+    pub bush: BushSettings,
 }
 
 impl Default for FilmSettings {
@@ -575,6 +628,7 @@ impl Default for FilmSettings {
             quadrature_points: 144,
             rough: Some(RoughFilmSettings::default()),
             finite: FiniteFilmSettings::default(),
+            bush: BushSettings::default(),
         }
     }
 }
@@ -590,7 +644,7 @@ pub fn build_film(p: &Parameters, o: &Options, s: f64) -> Result<Film, InputErro
         FilmLaw::LongPiFilm => Film::LongPiFilm(LongPiFilm {
             long_to_short: long_to_short_units(p.bearing_radius_m / p.bearing_length_m),
         }),
-        FilmLaw::Level1 => {
+        FilmLaw::Level1 | FilmLaw::Level2 => {
             let g = Groups::new(p, o, s);
             let mixed = match o.film.rough {
                 None => None,
@@ -625,12 +679,60 @@ pub fn build_film(p: &Parameters, o: &Options, s: f64) -> Result<Film, InputErro
                     )?)
                 }
             };
-            let law =
-                AverageShortFilm::new(o.film.quadrature_points, o.turbulence, g.reynolds, mixed)
-                    .map_err(|e| {
-                        e.renamed("model.film_quadrature_points", "film.quadrature_points")
-                    })?;
-            Film::Level1(std::sync::Arc::new(law))
+            let level1 = || {
+                FastAverageShortFilm::new(o.turbulence, g.reynolds, mixed)
+                    .map_err(|e| e.renamed("turbulence.", "model."))
+            };
+            if o.film_law == FilmLaw::Level1 {
+                Film::Level1(std::sync::Arc::new(level1()?))
+            } else {
+                let b = &o.film.bush;
+                let material = BushMaterial {
+                    modulus_pa: b.modulus_pa,
+                    poisson: b.poisson,
+                    thickness_m: b.thickness_m,
+                };
+                let bush_err = |e: InputError| e.renamed("bush.", "film.bush_");
+                material.validate().map_err(bush_err)?;
+                let n = o.film.quadrature_points;
+                let compliance = match b.model {
+                    BushModel::Winkler => BushCompliance::Winkler(material.winkler_compliance()),
+                    BushModel::Influence => {
+                        let fe = CirculantCompliance::from_fe(
+                            &material,
+                            p.bearing_radius_m,
+                            n,
+                            AnnulusMesh::default(),
+                        )
+                        .map_err(|e| match e {
+                            BushError::Input(i) => bush_err(i),
+                            other => InputError::invalid("film.bush_model", other.to_string()),
+                        })?;
+                        BushCompliance::Circulant(fe.column().to_vec())
+                    }
+                };
+                let law = DeformableShortFilm::new(
+                    n,
+                    o.turbulence,
+                    g.reynolds,
+                    mixed,
+                    compliance,
+                    p.radial_clearance_m,
+                    p.bearing_length_m,
+                    p.viscosity(),
+                    g.spin_rad_s,
+                    CouplingSettings {
+                        relaxation: b.relaxation,
+                        max_sweeps: b.max_sweeps,
+                        tolerance: b.tolerance,
+                    },
+                )
+                .map_err(|e| {
+                    e.renamed("model.bush_grid_points", "film.quadrature_points")
+                        .renamed("bush.", "film.bush_")
+                })?;
+                Film::Level2(std::sync::Arc::new(law))
+            }
         }
         FilmLaw::Finite => {
             let ld = p.bearing_length_m / (2.0 * p.bearing_radius_m);

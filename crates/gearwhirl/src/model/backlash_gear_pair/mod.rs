@@ -402,12 +402,12 @@ impl BacklashGearPair {
 }
 
 /// The film law of one journal at shaft speed `speed_rad_s` (> 0): Capone, the Level-1
-/// quadrature of [`crate::model::bearing::average`] (144 points, the bush roughness, the
+/// quadrature of [`crate::model::bearing::average`] (the fast arc-wise rule, the bush roughness, the
 /// Wu–Zheng contact factor, local turbulence at Re = ρωRC/μ, Greenwood–Tripp contact with
 /// ηβσ = 0.05 and σ/β = 0.001 when a modulus is given), or the tabulated finite film of
 /// [`crate::model::bearing::finite_film`] at the bearing's L/D.
 pub fn bearing_film(p: &GearPairParameters, speed_rad_s: f64) -> Result<Film, InputError> {
-    use crate::model::bearing::average::{AverageShortFilm, MixedFilm};
+    use crate::model::bearing::average::{FastAverageShortFilm, MixedFilm};
     use crate::model::bearing::finite_film::{FiniteFilmSettings, FiniteFilmTable};
     use crate::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
     use std::sync::Arc;
@@ -447,7 +447,10 @@ pub fn bearing_film(p: &GearPairParameters, speed_rad_s: f64) -> Result<Film, In
             };
             let re = p.oil_density_kg_m3 * speed_rad_s * p.bearing_radius_m * c / p.viscosity_pa_s;
             let turbulence = crate::config::turbulence_model(p.bearing_turbulence);
-            Film::Level1(Arc::new(AverageShortFilm::new(144, turbulence, re, mixed)?))
+            Film::Level1(Arc::new(
+                FastAverageShortFilm::new(turbulence, re, mixed)
+                    .map_err(|e| e.renamed("turbulence.", "parameters.bearing_"))?,
+            ))
         }
         BearingFilmLaw::Finite => {
             let settings = FiniteFilmSettings {

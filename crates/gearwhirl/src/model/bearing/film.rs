@@ -32,7 +32,7 @@
 //! with another |ω| than the one it was built for rescales the viscous force but not the
 //! Reynolds number: the models always pass the speed they built the law for.
 
-use super::average::AverageShortFilm;
+use super::average::{AverageShortFilm, DeformableShortFilm, FastAverageShortFilm};
 use super::finite_film::FiniteFilmTable;
 use super::long::long_pi_film_force;
 use super::short::{capone_force_signed, capone_force_signed_generic, pi_film_short_force};
@@ -230,7 +230,7 @@ pub trait FilmForceLaw: Debug + Send + Sync {
 #[inline(always)]
 fn from_unit_spin(
     k: &JournalKinematics,
-    unit: impl Fn(f64, f64, f64, f64) -> [f64; 2],
+    mut unit: impl FnMut(f64, f64, f64, f64) -> [f64; 2],
 ) -> [f64; 2] {
     let [x, y] = k.position;
     let [xd, yd] = k.velocity;
@@ -375,9 +375,85 @@ impl FilmForceLaw for AverageShortFilm {
     }
 }
 
+/// max A·T/φ_z of a fast Level-1 film over H̃ ∈ [1 − ε, 1 + ε] (17 samples; 1 when smooth
+/// and laminar): the factor by which the local physics raises the squeeze pressure.
+fn fast_flow_multiplier(f: &FastAverageShortFilm, eps: f64) -> f64 {
+    let eps = eps.clamp(0.0, 0.999);
+    (0..=16)
+        .map(|k| {
+            let h = 1.0 - eps + 2.0 * eps * k as f64 / 16.0;
+            let (v, _) = f.factors_with_derivative(h);
+            v[0] * v[2]
+        })
+        .fold(1.0, f64::max)
+}
+
+impl FilmForceLaw for FastAverageShortFilm {
+    fn name(&self) -> &'static str {
+        "level-1"
+    }
+
+    #[inline]
+    fn evaluate(&self, k: &JournalKinematics) -> FilmEvaluation {
+        if k.eccentricity_squared() >= 1.0 || k.omega == 0.0 {
+            return FilmEvaluation::out_of_range();
+        }
+        FilmEvaluation::converged(from_unit_spin(k, |x, y, xd, yd| {
+            self.force_unit_spin(x, y, xd, yd)
+        }))
+    }
+
+    /// The short-bearing coefficient times max A·T/φ_z over the film.
+    fn squeeze_coefficient(&self, e2: f64) -> f64 {
+        let one = 1.0 - e2;
+        2.0 * PI * (1.0 + 2.0 * e2) / (one * one * one.sqrt())
+            * fast_flow_multiplier(self, e2.sqrt())
+    }
+
+    fn includes_turbulence(&self) -> bool {
+        true
+    }
+}
+
+impl FilmForceLaw for DeformableShortFilm {
+    fn name(&self) -> &'static str {
+        "level-2"
+    }
+
+    /// The Level-2 force; a p ↔ δ iteration that stops before its tolerance is
+    /// [`FilmStatus::NotConverged`] with its residual.
+    #[inline]
+    fn evaluate(&self, k: &JournalKinematics) -> FilmEvaluation {
+        if k.eccentricity_squared() >= 1.0 || k.omega == 0.0 {
+            return FilmEvaluation::out_of_range();
+        }
+        let mut status = FilmStatus::Converged;
+        let force = from_unit_spin(k, |x, y, xd, yd| {
+            let r = DeformableShortFilm::evaluate(self, x, y, xd, yd);
+            if !r.status.converged {
+                status = FilmStatus::NotConverged {
+                    residual: r.status.residual,
+                    iterations: r.status.sweeps as u32,
+                };
+            }
+            [r.film[0] + r.contact[0], r.film[1] + r.contact[1]]
+        });
+        FilmEvaluation { force, status }
+    }
+
+    /// The rigid Level-1 estimate (a softer bush only lowers the squeeze pressure).
+    fn squeeze_coefficient(&self, e2: f64) -> f64 {
+        self.level1().squeeze_coefficient(e2)
+    }
+
+    fn includes_turbulence(&self) -> bool {
+        true
+    }
+}
+
 /// The film law of a run, chosen at run time (the study runner's law; see the
 /// [module docs](self)).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, Default)]
 pub enum Film {
     /// [`CaponeShort`] (Level 0 default).
     #[default]
@@ -386,10 +462,28 @@ pub enum Film {
     ShortPiFilm,
     /// [`LongPiFilm`].
     LongPiFilm(LongPiFilm),
-    /// Level 1: [`AverageShortFilm`].
-    Level1(Arc<AverageShortFilm>),
+    /// Level 1: [`FastAverageShortFilm`] (arc-wise Gauss–Legendre; the midpoint
+    /// [`AverageShortFilm`] is its reference).
+    Level1(Arc<FastAverageShortFilm>),
+    /// Level 2: [`DeformableShortFilm`] (Level 1 plus a quasi-static elastic bush).
+    Level2(Arc<DeformableShortFilm>),
     /// The finite-length Reynolds solver, tabulated: [`FiniteFilmTable`].
     Finite(Arc<FiniteFilmTable>),
+}
+
+/// Two films are equal when they are the same closed form, or share the same built law
+/// (`Arc::ptr_eq`) — a model's law is built once and shared by its stations.
+impl PartialEq for Film {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Film::ShortCapone, Film::ShortCapone) | (Film::ShortPiFilm, Film::ShortPiFilm) => true,
+            (Film::LongPiFilm(a), Film::LongPiFilm(b)) => a == b,
+            (Film::Level1(a), Film::Level1(b)) => Arc::ptr_eq(a, b),
+            (Film::Level2(a), Film::Level2(b)) => Arc::ptr_eq(a, b),
+            (Film::Finite(a), Film::Finite(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 macro_rules! dispatch {
@@ -408,6 +502,10 @@ macro_rules! dispatch {
                 let $law = &**a;
                 $e
             }
+            Film::Level2(d) => {
+                let $law = &**d;
+                $e
+            }
             Film::Finite(t) => {
                 let $law = &**t;
                 $e
@@ -418,30 +516,30 @@ macro_rules! dispatch {
 
 impl FilmForceLaw for Film {
     fn name(&self) -> &'static str {
-        dispatch!(self, law => law.name())
+        dispatch!(self, law => FilmForceLaw::name(law))
     }
 
     #[inline(always)]
     fn evaluate(&self, k: &JournalKinematics) -> FilmEvaluation {
-        dispatch!(self, law => law.evaluate(k))
+        dispatch!(self, law => FilmForceLaw::evaluate(law, k))
     }
 
     #[inline(always)]
     fn force(&self, k: &JournalKinematics) -> [f64; 2] {
-        dispatch!(self, law => law.force(k))
+        dispatch!(self, law => FilmForceLaw::force(law, k))
     }
 
     fn jacobian(&self, k: &JournalKinematics) -> FilmJacobian {
-        dispatch!(self, law => law.jacobian(k))
+        dispatch!(self, law => FilmForceLaw::jacobian(law, k))
     }
 
     #[inline]
     fn squeeze_coefficient(&self, e2: f64) -> f64 {
-        dispatch!(self, law => law.squeeze_coefficient(e2))
+        dispatch!(self, law => FilmForceLaw::squeeze_coefficient(law, e2))
     }
 
     fn includes_turbulence(&self) -> bool {
-        dispatch!(self, law => law.includes_turbulence())
+        dispatch!(self, law => FilmForceLaw::includes_turbulence(law))
     }
 }
 
@@ -631,6 +729,13 @@ mod tests {
                 .unwrap();
         let closed = JournalKinematics::unit_spin(0.8, 0.7, 0.0, 0.0);
         assert_eq!(level1.evaluate(&closed).status, FilmStatus::OutOfRange);
-        assert!(Film::Level1(Arc::new(level1)).force(&closed)[1].is_nan());
+        assert!(level1.force(&closed)[1].is_nan());
+        let fast = FastAverageShortFilm::new(Turbulence::new(TurbulenceModel::Laminar), 0.0, None)
+            .unwrap();
+        assert_eq!(
+            FilmForceLaw::evaluate(&fast, &closed).status,
+            FilmStatus::OutOfRange
+        );
+        assert!(Film::Level1(Arc::new(fast)).force(&closed)[1].is_nan());
     }
 }

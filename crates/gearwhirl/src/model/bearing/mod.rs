@@ -67,8 +67,11 @@ pub enum FilmLaw {
     LongPiFilm,
     /// Level 1 (spec §5.9): the short-bearing average Reynolds quadrature with flow factors,
     /// contact factor, shear flow, local turbulence and Greenwood–Tripp contact
-    /// ([`average::AverageShortFilm`]).
+    /// ([`average::FastAverageShortFilm`]).
     Level1,
+    /// Level 2 (spec §5.9): Level 1 plus the quasi-static elastic bush of spec §5.6
+    /// ([`average::DeformableShortFilm`], Winkler or finite-element influence coefficients).
+    Level2,
     /// The finite-length Reynolds solver (plain bearing, half-Sommerfeld, Swift–Stieber or
     /// Raimondi–Boyd cavitation), tabulated ([`finite_film::FiniteFilmTable`]); turbulence
     /// as the global short-bearing factor of Level 0.
@@ -83,13 +86,14 @@ impl FilmLaw {
             FilmLaw::ShortPiFilm => "short-pi-film",
             FilmLaw::LongPiFilm => "long-pi-film",
             FilmLaw::Level1 => "level-1",
+            FilmLaw::Level2 => "level-2",
             FilmLaw::Finite => "finite",
         }
     }
 
     /// `true` for the laws that apply turbulence locally (no global factor T(Re)).
     pub fn local_turbulence(self) -> bool {
-        matches!(self, FilmLaw::Level1)
+        matches!(self, FilmLaw::Level1 | FilmLaw::Level2)
     }
 
     /// `true` for the long-bearing law (the global turbulence factor is k_x/12, not k_z/12).
