@@ -11,7 +11,8 @@
 //! - The pinion spins at ω_p = s|ω_p| about +e₃ (s = +1 for "ccw"), the gear at
 //!   ω_g = −s|ω_p| z_p/z_g (spec §2.3). These signed speeds enter the bearings.
 //! - F_m: the two-flank mesh of [`mesh`] (spec §3). F_bc: n_b identical short bearings per
-//!   shaft, the signed Capone law [`capone_force_signed`] in units of μRL³/(4C²) times n_b
+//!   shaft, the signed Capone law [`crate::model::bearing::short::capone_force_signed`] (default; any
+//!   [`crate::model::bearing::film::FilmForceLaw`] by `bearing_film_law`) in units of μRL³/(4C²) times n_b
 //!   (spec §4). F_u: unbalance m_i ε_i ω_i² (cos, sin)(ω_i t + ψ_i) with signed ω_i. F_s:
 //!   gravity m_i g (cos γ, sin γ) (γ = `gravity_direction_deg`, default −90°) and the static
 //!   torques: pinion driving f_torq^p = T, f_torq^g = −T r_g^b/r_p^b; gear driving
