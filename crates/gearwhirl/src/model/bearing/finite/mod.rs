@@ -66,11 +66,15 @@
 //!   and [`StaticSolution`].
 //! - [`film`] — [`FilmModel`]: roughness, contact factor, turbulence, asperity contact.
 //! - [`coefficients`] — the eight stiffness and damping coefficients.
+//! - [`elastic`] — the elastic bush: the coupled film–bush solve and its equilibrium.
 //! - [`equilibrium`] — load-driven Newton equilibrium ([`equilibrium::FilmForce`] is generic,
 //!   so the same Newton runs on closed-form laws).
 //! - [`table`] — Raimondi–Boyd-style dimensionless design points.
 
 pub mod coefficients;
+pub mod elastic;
+#[cfg(test)]
+mod elastic_tests;
 pub mod equilibrium;
 pub mod film;
 #[cfg(test)]
@@ -84,6 +88,9 @@ pub mod table;
 mod tests;
 
 pub use coefficients::{dynamic_coefficients, BearingCoefficients, PerturbationSteps};
+pub use elastic::{
+    solve_elastic_equilibrium, BushModel, ElasticBush, ElasticFilm, ElasticReport, ElasticSolver,
+};
 pub use equilibrium::{
     newton_equilibrium, solve_equilibrium, ClosedFormFilm, Equilibrium, EquilibriumSettings,
     FilmForce, FiniteFilm,
@@ -426,6 +433,16 @@ pub enum ReynoldsError {
         /// Relative residual reached.
         residual: f64,
         /// Sweeps done.
+        iterations: usize,
+        /// Requested tolerance.
+        tolerance: f64,
+    },
+    /// The film ↔ bush relaxation ([`elastic::ElasticSolver`]) did not reach its tolerance.
+    #[error("bush coupling did not converge: residual |dp|/|p| = {residual:e} > tolerance {tolerance:e} after {iterations} relaxation steps (raise bush.max_iterations or lower bush.relaxation)")]
+    BushNotConverged {
+        /// Last ‖Δp‖/‖p‖.
+        residual: f64,
+        /// Relaxation steps done.
         iterations: usize,
         /// Requested tolerance.
         tolerance: f64,

@@ -32,6 +32,14 @@
 //! eta_beta_sigma = 0.05         # ηβσ
 //! sigma_over_beta = 0.001       # σ/β
 //! composite_modulus_pa = 2e7    # E′, 1/E′ = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂
+//! [bush]                        # optional: elastic bush (spec 5.6), rigid housing
+//! model = "none"                # none | winkler | influence (2-D surface influence operator)
+//! modulus_pa = 7.8e6            # E (nitrile, spec 11)
+//! poisson = 0.47                # nu, in (-1, 0.5)
+//! thickness_m = 0.01            # wall thickness t
+//! relaxation = 0.2              # omega of delta <- delta + omega (D p - delta)
+//! tolerance = 1e-4              # stop at |dp|/|p| below this
+//! max_iterations = 500          # relaxation steps per coupled solve
 //! [grid]
 //! n_circumferential = 180       # nodes over 360°
 //! n_axial = 20                  # intervals over the half length
@@ -46,10 +54,12 @@
 //! length_to_diameter = [0.4, 0.8, 1.2, 1.6, 2.0]
 //! ```
 
+use super::elastic::{BushModel, ElasticBush};
 use super::film::FilmModel;
 use super::{AxialGroove, Cavitation, GridSpec, JournalBearing, SolverSettings};
 use crate::config::{lookup, parse_set_value, set_path, toml_error, FigureFormat, RawOutput};
 use crate::error::InputError;
+use crate::model::bearing::bush::{BushMaterial, CouplingSettings};
 use crate::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
 use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use serde::{Deserialize, Serialize};
@@ -251,6 +261,75 @@ impl Default for FilmKeys {
     }
 }
 
+/// Bush model names of a study file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BushModelName {
+    /// Rigid bush (default).
+    #[default]
+    None,
+    /// [`BushModel::Winkler`].
+    Winkler,
+    /// [`BushModel::Influence`].
+    Influence,
+}
+
+impl BushModelName {
+    /// The solver's model.
+    pub fn model(self) -> BushModel {
+        match self {
+            BushModelName::None => BushModel::Rigid,
+            BushModelName::Winkler => BushModel::Winkler,
+            BushModelName::Influence => BushModel::Influence,
+        }
+    }
+
+    /// The study-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            BushModelName::None => "none",
+            BushModelName::Winkler => "winkler",
+            BushModelName::Influence => "influence",
+        }
+    }
+}
+
+/// `[bush]`: the elastic bush of spec §5.6 (defaults: rigid; the material of spec §11,
+/// nitrile E = 7.8 MPa, ν = 0.47, t = 10 mm; coupling ω = 0.2, tolerance 10⁻⁴).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BushKeys {
+    /// Deformation model.
+    pub model: BushModelName,
+    /// Young's modulus E \[Pa\].
+    pub modulus_pa: f64,
+    /// Poisson ratio ν, in (−1, 0.5).
+    pub poisson: f64,
+    /// Wall thickness t \[m\].
+    pub thickness_m: f64,
+    /// Relaxation ω of the deformation update, in (0, 1].
+    pub relaxation: f64,
+    /// Stop when ‖Δp‖/‖p‖ is below this, in (0, 0.1).
+    pub tolerance: f64,
+    /// Relaxation steps per coupled solve (≥ 1; reaching it is an error with the residual).
+    pub max_iterations: usize,
+}
+
+impl Default for BushKeys {
+    fn default() -> Self {
+        let b = ElasticBush::nitrile(BushModel::Rigid);
+        BushKeys {
+            model: BushModelName::None,
+            modulus_pa: b.material.modulus_pa,
+            poisson: b.material.poisson,
+            thickness_m: b.material.thickness_m,
+            relaxation: b.coupling.relaxation,
+            tolerance: b.coupling.tolerance,
+            max_iterations: b.coupling.max_iterations,
+        }
+    }
+}
+
 /// `[grid]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -329,6 +408,9 @@ pub struct BearingStudy {
     /// The film model (roughness, turbulence, asperity contact).
     #[serde(default)]
     pub film: FilmKeys,
+    /// The elastic bush.
+    #[serde(default)]
+    pub bush: BushKeys,
     /// The grid.
     #[serde(default)]
     pub grid: GridKeys,
@@ -354,6 +436,7 @@ impl Default for BearingStudy {
             bearing: BearingKeys::default(),
             lubricant: LubricantKeys::default(),
             film: FilmKeys::default(),
+            bush: BushKeys::default(),
             grid: GridKeys::default(),
             solver: SolverKeys::default(),
             design: DesignKeys::default(),
@@ -440,6 +523,14 @@ impl BearingStudy {
                 "bearing.cavitation",
                 "jfo supports a smooth film only: use half-sommerfeld, swift-stieber or \
                  raimondi-boyd with film.roughness_m > 0",
+            ));
+        }
+        let bush = self.elastic_bush()?;
+        if bush.model != BushModel::Rigid && self.bearing.cavitation == CavitationName::Jfo {
+            return Err(InputError::invalid(
+                "bush.model",
+                "an elastic bush needs half-sommerfeld, swift-stieber or raimondi-boyd \
+                 cavitation (jfo supports a rigid film only)",
             ));
         }
         self.grid().validate()?;
@@ -575,6 +666,30 @@ impl BearingStudy {
         };
         film.validate()?;
         Ok(film)
+    }
+
+    /// The elastic bush of `[bush]`, validated (errors name the `bush.` key; the material is
+    /// checked even when the model is `none`).
+    pub fn elastic_bush(&self) -> Result<ElasticBush, InputError> {
+        let k = &self.bush;
+        let bush = ElasticBush {
+            model: k.model.model(),
+            material: BushMaterial {
+                modulus_pa: k.modulus_pa,
+                poisson: k.poisson,
+                thickness_m: k.thickness_m,
+            },
+            coupling: CouplingSettings {
+                relaxation: k.relaxation,
+                tolerance: k.tolerance,
+                max_iterations: k.max_iterations,
+            },
+        };
+        bush.material.validate()?;
+        bush.coupling
+            .validate()
+            .map_err(|e| e.renamed("bush.coupling.", "bush."))?;
+        Ok(bush)
     }
 
     /// The bearing at L/D = `length_to_diameter`.
