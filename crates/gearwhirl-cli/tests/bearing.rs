@@ -251,3 +251,69 @@ fn bad_input_exits_2_and_writes_nothing() {
     assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The bundled elastic example (nitrile bush, influence operator, 300 N at 3000 rpm): the JSON
+/// gains the bush keys, the bush deforms by 5–50 µm (Winkler estimate 2·10⁻¹⁰ m/Pa × ~80 kPa
+/// ≈ 16 µm; the influence operator spreads it), the load balance is within 10× the coupling
+/// tolerance, the peak pressure is below the rigid one at the same load (run with
+/// `bush.model=none`), and the CSVs carry a deformation column.
+#[test]
+fn elastic_example_runs_and_lowers_the_peak() {
+    let example = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/seed000-bearing-elastic.toml");
+    let ex = example.to_str().unwrap();
+    let out = tmp("elastic");
+    let v = json_of(&run(&[
+        "bearing",
+        ex,
+        "--set",
+        "profiles.length_to_diameter=[0.8]",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let d = v["max_deformation_m"].as_f64().unwrap();
+    assert!((5e-6..5e-5).contains(&d), "{d}");
+    assert!(v["bush_iterations"].as_u64().unwrap() >= 1);
+    assert!(v["bush_residual"].as_f64().unwrap() < 1e-4);
+    assert!(v["equilibrium_residual"].as_f64().unwrap() <= 1e-3);
+    let rigid = json_of(&run(&[
+        "bearing",
+        ex,
+        "--set",
+        "bush.model=none",
+        "--set",
+        "profiles.length_to_diameter=[0.8]",
+        "--json",
+    ]));
+    assert!(rigid["max_deformation_m"].is_null());
+    let (pe, pr) = (
+        v["max_pressure_pa"].as_f64().unwrap(),
+        rigid["max_pressure_pa"].as_f64().unwrap(),
+    );
+    assert!(pe < 0.95 * pr, "elastic {pe} rigid {pr}");
+    let csv = std::fs::read_to_string(out.join("bearing-midplane.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains("deformation_m"));
+    let csv = std::fs::read_to_string(out.join("bearing-pressure.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains("deformation_m"));
+}
+
+/// Bad `[bush]` values and unknown keys name the key.
+#[test]
+fn bad_bush_keys_are_named() {
+    for (set, key) in [
+        ("bush.poisson=0.5", "bush.poisson"),
+        ("bush.modulus_pa=-1", "bush.modulus_pa"),
+        ("bush.relaxation=1.5", "bush.relaxation"),
+        ("bush.max_iterations=0", "bush.max_iterations"),
+        ("bush.stiffness=3", "bush.stiffness"),
+    ] {
+        let o = run(&["bearing", "--set", set, "--set", "bush.model=winkler"]);
+        assert_eq!(o.status.code(), Some(2), "{set}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(key), "{set}: {e}");
+    }
+    let o = run(&["bearing", "--set", "bush.model=hard"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bush.model"));
+}

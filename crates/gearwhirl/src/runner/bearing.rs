@@ -11,9 +11,10 @@ use super::output::OutDir;
 use super::{Request, RunError};
 use crate::model::bearing::finite::study::{BearingStudy, PRESET};
 use crate::model::bearing::finite::{
-    design_point, dynamic_coefficients, solve_equilibrium, BearingCoefficients, Cavitation,
-    DesignPoint, EquilibriumSettings, FilmModel, JournalBearing, JournalState, PerturbationSteps,
-    ReynoldsError, ReynoldsWorkspace, StaticSolution,
+    design_point, dynamic_coefficients, solve_elastic_equilibrium, solve_equilibrium,
+    BearingCoefficients, BushModel, Cavitation, DesignPoint, ElasticReport, ElasticSolver,
+    EquilibriumSettings, FilmModel, JournalBearing, JournalState, PerturbationSteps, ReynoldsError,
+    ReynoldsWorkspace, StaticSolution,
 };
 use gearwhirl_plot::{Figure, Panel, Series, Style};
 use serde_json::{json, Value};
@@ -34,17 +35,40 @@ fn solver_error(e: ReynoldsError) -> RunError {
 
 /// The operating point: the solution at the study's eccentricity, or at the equilibrium under
 /// its load; with the journal state it was found at and the equilibrium residual (if solved).
+/// With an elastic bush (`elastic`), the coupled solve and its report; the load balance of
+/// the elastic Newton is 10× the coupling tolerance (the force noise of the coupling, see
+/// `solve_elastic_equilibrium`), at least 10⁻⁶.
 fn operating_point(
     ws: &mut ReynoldsWorkspace,
     study: &BearingStudy,
     bearing: &JournalBearing,
     cavitation: Cavitation,
-) -> Result<(StaticSolution, JournalState, Option<f64>), ReynoldsError> {
+    elastic: Option<&mut ElasticSolver>,
+) -> Result<
+    (
+        StaticSolution,
+        JournalState,
+        Option<f64>,
+        Option<ElasticReport>,
+    ),
+    ReynoldsError,
+> {
     let b = &study.bearing;
     let omega = study.omega_rad_s();
     if b.load_n > 0.0 {
         let a = b.load_angle_deg.to_radians();
         let load = [b.load_n * a.cos(), b.load_n * a.sin()];
+        if let Some(es) = elastic {
+            let settings = EquilibriumSettings {
+                tolerance: (10.0 * study.bush.tolerance).max(1e-6),
+                ..EquilibriumSettings::default()
+            };
+            let (eq, sol, rep) =
+                solve_elastic_equilibrium(ws, es, bearing, load, omega, cavitation, &settings)?;
+            let state = JournalState::at_rest(eq.position[0], eq.position[1], omega);
+            return Ok((sol, state, Some(eq.residual), Some(rep)));
+        }
+        ws.clear_deformation();
         let (eq, sol) = solve_equilibrium(
             ws,
             bearing,
@@ -54,14 +78,19 @@ fn operating_point(
             &EquilibriumSettings::default(),
         )?;
         let state = JournalState::at_rest(eq.position[0], eq.position[1], omega);
-        Ok((sol, state, Some(eq.residual)))
+        Ok((sol, state, Some(eq.residual), None))
     } else {
         let state = JournalState::from_polar(
             b.eccentricity_ratio,
             b.displacement_angle_deg.to_radians(),
             omega,
         );
-        Ok((ws.solve(bearing, &state, cavitation)?, state, None))
+        if let Some(es) = elastic {
+            let (sol, rep) = es.solve(ws, bearing, &state, cavitation)?;
+            return Ok((sol, state, None, Some(rep)));
+        }
+        ws.clear_deformation();
+        Ok((ws.solve(bearing, &state, cavitation)?, state, None, None))
     }
 }
 
@@ -170,20 +199,46 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     let film = study.film_model()?;
     ws.set_film(film)?;
     let contact = film.asperity.is_some();
-    let (sol, state, residual) =
-        operating_point(&mut ws, &study, &bearing, cavitation).map_err(solver_error)?;
+    let bush = study.elastic_bush()?;
+    let elastic_on = bush.model != BushModel::Rigid;
+    // The rigid mid-plane profile at the same load (or ε), for the rigid-vs-elastic figure.
+    let rigid_profile = if elastic_on {
+        let (_, rigid_state, _, _) =
+            operating_point(&mut ws, &study, &bearing, cavitation, None).map_err(solver_error)?;
+        Some(midplane_profile(&ws, &rigid_state))
+    } else {
+        None
+    };
+    let mut elastic = if elastic_on {
+        Some(ElasticSolver::new(&bush, &bearing, study.grid())?)
+    } else {
+        None
+    };
+    let (sol, state, residual, report) =
+        operating_point(&mut ws, &study, &bearing, cavitation, elastic.as_mut())
+            .map_err(solver_error)?;
     let profile = midplane_profile(&ws, &state);
+    let deformation_profile = midplane_of(&ws, &state, |i| {
+        ws.deformation().map_or(0.0, |d| d[i * study.grid.n_axial])
+    });
     let contact_profile = midplane_contact(&ws, &state);
     let pressure: Vec<Vec<f64>> = (0..ws.theta().len())
         .flat_map(|i| {
             let ws = &ws;
             (0..study.grid.n_axial).map(move |j| {
-                vec![
+                let mut row = vec![
                     ws.theta()[i].to_degrees(),
                     ws.zeta(j) * study.bearing.radius_m,
                     ws.pressure_pa(i, j),
                     ws.contact_pressure_pa(i, j),
-                ]
+                ];
+                if elastic_on {
+                    row.push(
+                        ws.deformation()
+                            .map_or(0.0, |d| d[i * study.grid.n_axial + j]),
+                    );
+                }
+                row
             })
         })
         .collect();
@@ -226,6 +281,23 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
         "density_kg_per_m3": study.lubricant.density_kg_per_m3,
     });
     v["position"] = json!(state.position);
+    if let Some(r) = report {
+        v["bush"] = json!({
+            "model": study.bush.model.name(),
+            "modulus_pa": study.bush.modulus_pa,
+            "poisson": study.bush.poisson,
+            "thickness_m": study.bush.thickness_m,
+            "relaxation": study.bush.relaxation,
+            "tolerance": study.bush.tolerance,
+            "winkler_compliance_m_per_pa": bush.material.winkler_compliance(),
+            "coefficients": "stiffness and damping with the converged deformation frozen",
+        });
+        v["max_deformation_m"] = json!(r.max_deformation_m);
+        v["bush_iterations"] = json!(r.iterations);
+        v["bush_residual"] = json!(r.residual);
+        v["bush_deformation_mismatch"] = json!(r.deformation_mismatch);
+        v["min_film_deformed_m"] = json!(r.min_film_m);
+    }
     v["grid"] = json!({
         "n_circumferential": study.grid.n_circumferential,
         "n_axial_half_length": study.grid.n_axial,
@@ -258,18 +330,26 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     let mut profiles = Vec::new();
     for &ld in &study.profiles.length_to_diameter {
         let b = study.bearing_with(ld);
-        let (s, st, _) = operating_point(&mut ws, &study, &b, cavitation).map_err(solver_error)?;
+        // The compliance depends on L: one elastic solver per L/D.
+        let mut es = if elastic_on {
+            Some(ElasticSolver::new(&bush, &b, study.grid())?)
+        } else {
+            None
+        };
+        let (s, st, _, rep) =
+            operating_point(&mut ws, &study, &b, cavitation, es.as_mut()).map_err(solver_error)?;
         profiles.push((
             ld,
             s,
             midplane_profile(&ws, &st),
             midplane_contact(&ws, &st),
+            rep.map_or(0.0, |r| r.max_deformation_m),
         ));
     }
     if !profiles.is_empty() {
         v["profiles"] = json!(profiles
             .iter()
-            .map(|(ld, s, _, _)| json!({
+            .map(|(ld, s, _, _, dmax)| json!({
                 "length_to_diameter": ld,
                 "eccentricity": s.eccentricity,
                 "attitude_deg": s.attitude_rad.to_degrees(),
@@ -277,6 +357,7 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
                 "film_load_n": s.film_load_n,
                 "contact_load_n": s.contact_load_n,
                 "max_contact_pressure_pa": s.max_contact_pressure_pa,
+                "max_deformation_m": dmax,
             }))
             .collect::<Vec<_>>());
     }
@@ -284,21 +365,28 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
     v["wall_seconds"] = json!(wall);
     if let Some(dir) = &args.out {
         let mut out = OutDir::create(dir)?;
-        out.csv(
-            "bearing-pressure.csv",
-            &["theta_deg", "z_m", "pressure_pa", "contact_pressure_pa"],
-            &pressure,
-        )?;
+        let mut head = vec!["theta_deg", "z_m", "pressure_pa", "contact_pressure_pa"];
+        if elastic_on {
+            head.push("deformation_m");
+        }
+        out.csv("bearing-pressure.csv", &head, &pressure)?;
         let rows: Vec<Vec<f64>> = profile
             .iter()
             .zip(&contact_profile)
-            .map(|(&(a, p), &(_, pc))| vec![a, p, pc])
+            .zip(&deformation_profile)
+            .map(|((&(a, p), &(_, pc)), &(_, d))| {
+                let mut r = vec![a, p, pc];
+                if elastic_on {
+                    r.push(d);
+                }
+                r
+            })
             .collect();
-        out.csv(
-            "bearing-midplane.csv",
-            &["angle_from_hmax_deg", "pressure_pa", "contact_pressure_pa"],
-            &rows,
-        )?;
+        let mut head = vec!["angle_from_hmax_deg", "pressure_pa", "contact_pressure_pa"];
+        if elastic_on {
+            head.push("deformation_m");
+        }
+        out.csv("bearing-midplane.csv", &head, &rows)?;
         let title = format!(
             "Mid-plane film pressure: L/D = {}, ε = {:.3}, {} ({})",
             study.bearing.length_to_diameter,
@@ -310,8 +398,18 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
                 "given ε".into()
             }
         );
+        let film_label = if elastic_on {
+            format!("film p(θ, z = 0), {} bush", study.bush.model.name())
+        } else {
+            "film p(θ, z = 0)".to_string()
+        };
         let mut panel = Panel::new(title, "angle from h_max / deg", "pressure / Pa")
-            .with_series(Series::line("film p(θ, z = 0)", profile.clone()).with_color(0));
+            .with_series(Series::line(film_label, profile.clone()).with_color(0));
+        if let Some(rp) = &rigid_profile {
+            panel = panel.with_series(
+                Series::line("film p(θ, z = 0), rigid bush", rp.clone()).with_color(2),
+            );
+        }
         if contact {
             panel = panel.with_series(
                 Series::line("asperity contact p_c(θ, z = 0)", contact_profile.clone())
@@ -534,8 +632,9 @@ fn write_design(
 }
 
 /// One pressure profile: L/D, its solution, (angle from h_max \[deg\], film pressure \[Pa\])
-/// and (angle, asperity contact pressure \[Pa\]).
-type Profile = (f64, StaticSolution, Vec<(f64, f64)>, Vec<(f64, f64)>);
+/// and (angle, asperity contact pressure \[Pa\]),
+/// and the largest bush deformation \[m\] (0 for a rigid bush).
+type Profile = (f64, StaticSolution, Vec<(f64, f64)>, Vec<(f64, f64)>, f64);
 
 fn write_profiles(
     out: &mut OutDir,
@@ -554,7 +653,7 @@ fn write_profiles(
         "angle from h_max / deg",
         "mid-plane asperity contact pressure p_c / Pa",
     );
-    for (k, (ld, s, pts, cpts)) in profiles.iter().enumerate() {
+    for (k, (ld, s, pts, cpts, _)) in profiles.iter().enumerate() {
         for (&(a, p), &(_, pc)) in pts.iter().zip(cpts) {
             rows.push(vec![*ld, a, p, pc]);
         }
