@@ -89,7 +89,7 @@ pub use equilibrium::{
     FilmForce, FiniteFilm,
 };
 pub use film::FilmModel;
-pub use solver::{ReynoldsWorkspace, StaticSolution};
+pub use solver::{GrooveCut, ReynoldsWorkspace, StaticSolution};
 pub use table::{design_point, DesignPoint};
 
 use crate::error::InputError;

@@ -26,20 +26,15 @@
 //! the table's S and the Newton ([`solve_equilibrium`]) finds ε and φ; the eight
 //! coefficients come from [`dynamic_coefficients`] in the load frame.
 //!
-//! A groove holds the grid nodes within half its width of its centre, and the grid follows
-//! the film (node 0 on h_min), so a groove edge is placed to the node spacing Δθ = 2π/n and
-//! moves by whole nodes as the journal turns: the film force is a staircase in the journal's
-//! angular position (steps of ~10⁻³ W at n = 720). Two consequences, both handled here and
-//! reported as a finding (docs/validation.md §2b):
-//! - the nodes held by a groove of width w span on average w − Δθ, so the pads are on
-//!   average 180° − w + Δθ long; the grooves are given w = 20° + Δθ so that the pads are
-//!   160° on average, as in the table (with w = 20° the attitude angles are up to 0.47°
-//!   higher at n = 720);
-//! - the Newton cannot reach the default 10⁻⁶ residual across a step (at n = 360 it stops at
-//!   2.2·10⁻³), so the equilibrium tolerance is [`EQUILIBRIUM_TOLERANCE`], and the position
-//!   perturbation of the stiffness is [`POSITION_STEP`] = 0.02 C, which spans several node
-//!   crossings (the stiffness of a ±0.001 C step is dominated by one crossing: K_xx = 1.01
-//!   against 1.69 at L/D = 0.5, S = 1.656). The velocity step stays 10⁻³ (it moves no node).
+//! The grooves are the table's true 20° and every setting is the default: Newton tolerance
+//! 10⁻⁶ ([`EquilibriumSettings::default`]), stiffness by ±10⁻³ C and damping by ±10⁻³ C|ω|
+//! ([`PerturbationSteps::default`]). That needs the groove edges to move continuously with
+//! the journal: the circumferential grid follows the film (node 0 on h_min), so a groove
+//! held on whole nodes would make the force a staircase in the journal position (steps of
+//! ~10⁻³ W at n = 720; the Newton then stalled at ~2·10⁻³ and a ±10⁻³ C stiffness saw one
+//! node crossing: K_xx 1.01 against 1.69). The solver imposes each groove edge at its exact
+//! angle (cut cells, [`ReynoldsWorkspace::groove_cuts`], docs/theory-bearing.md);
+//! [`grooved_force_is_continuous_in_the_journal_angle`] checks the continuity.
 
 use super::*;
 use std::f64::consts::PI;
@@ -93,35 +88,29 @@ const VISCOSITY: f64 = 0.02;
 const OMEGA: f64 = 3000.0 * PI / 30.0;
 /// Table groove width, degrees (pads of 160°).
 const GROOVE_WIDTH_DEG: f64 = 20.0;
-/// Grid: 720 nodes (Δθ = 0.5°) × 20 axial intervals over the half length. Measured: 20 → 40
-/// axial intervals change ε by ≤ 0.001, φ by ≤ 0.02°, the coefficients by ≤ 0.06 (the
-/// staircase noise below); 720 → 1440 nodes (w = 20°) move φ toward the table by ≤ 0.26°.
+/// Grid: 720 nodes (Δθ = 0.5°) × 20 axial intervals over the half length. Measured with
+/// the cut-cell grooves: 720 → 1440 nodes and 20 → 40 axial intervals change ε by ≤ 0.001,
+/// φ by ≤ 0.01°, the coefficients by ≤ 0.01 (so the differences below are the model's or
+/// the table's, not the grid's).
 const GRID: (usize, usize) = (720, 20);
-/// Newton tolerance |F + W|/|W|: above the force staircase (~10⁻³ at n = 720, see the module
-/// docs), so S is matched to 0.3 %.
-const EQUILIBRIUM_TOLERANCE: f64 = 3e-3;
-/// Position step of the stiffness, units of C (see the module docs). Truncation O(δ²) is
-/// ~10⁻³ relative; the staircase contributes ≤ ~0.05 (measured spread of K over steps 0.01,
-/// 0.02, 0.04 C and n = 720, 1440).
-const POSITION_STEP: f64 = 0.02;
 
-/// ε: the table's 3 decimals (±0.0005) plus the S tolerance (0.3 % in S moves ε by ≤ 0.001)
-/// and the pad-edge placement; measured worst 0.001.
-const TOL_ECCENTRICITY: f64 = 0.005;
-/// φ, degrees: the pad-edge placement (±Δθ/2 = ±0.25° per edge, first order in Δθ), the
-/// table's rounding (0.005°); measured worst 0.28° (L/D = 1, S = 0.991).
-const TOL_ATTITUDE_DEG: f64 = 0.5;
-/// Coefficients, absolute part: the table's 2 decimals (±0.005), the stiffness staircase
-/// (≤ ~0.05), and the difference of a node-held groove from the table's pad model;
-/// measured worst 0.06 on a stiffness (K_yx at L/D = 1, S = 0.635).
-const TOL_COEFF_ABS: f64 = 0.08;
-/// Coefficients, relative part (for the large damping terms, B_xx up to 14.7: the grid and
-/// S errors scale with the value); measured worst 0.075 = 2.4 % (B_yy, L/D = 0.5,
-/// S = 0.917: B_yy is up to ~3 % above the table in 9 of 10 rows, docs/validation.md §2b).
+/// ε: the table's 3 decimals (±0.0005) plus the grid (≤ 0.001); measured worst 0.0006.
+const TOL_ECCENTRICITY: f64 = 0.002;
+/// φ, degrees: ours is 0.01–0.10° above the table in every row (grid-converged to 0.01°,
+/// so a difference of the table's own solution, e.g. its pad discretisation); the table's
+/// rounding is 0.005°; measured worst 0.10° (L/D = 1, S ≤ 0.235).
+const TOL_ATTITUDE_DEG: f64 = 0.2;
+/// Coefficients, absolute part: the table's 2 decimals (±0.005), the grid (≤ 0.01), the
+/// ±10⁻³ C difference truncation (O(δ²), ~10⁻⁶ relative) and the remaining offsets (K_yx
+/// 0.01–0.03 more negative than the table); measured worst on a stiffness 0.03.
+const TOL_COEFF_ABS: f64 = 0.05;
+/// Coefficients, relative part (for the large damping terms, B_xx up to 14.7); the
+/// systematic one: B_yy 0.4–3 % above the table in every row (measured worst 0.073 =
+/// 2.3 %, L/D = 0.5, S = 0.917, 89 % of this row's budget 0.05 + 0.01·3.23).
 const TOL_COEFF_REL: f64 = 0.01;
 
-fn two_groove_bearing(l_over_d: f64, n_circumferential: usize) -> JournalBearing {
-    let width = GROOVE_WIDTH_DEG.to_radians() + std::f64::consts::TAU / n_circumferential as f64;
+fn two_groove_bearing(l_over_d: f64) -> JournalBearing {
+    let width = GROOVE_WIDTH_DEG.to_radians();
     let groove = |c: f64| AxialGroove {
         center_rad: c,
         width_rad: width,
@@ -134,8 +123,8 @@ fn two_groove_bearing(l_over_d: f64, n_circumferential: usize) -> JournalBearing
 }
 
 /// Oracle: Lund & Thomsen (1978) two-axial-groove tables (L/D = 0.5 and 1, five rows each;
-/// source and model in the module docs). Per row, at the table's S: S matched to
-/// [`EQUILIBRIUM_TOLERANCE`], ε within [`TOL_ECCENTRICITY`], φ within [`TOL_ATTITUDE_DEG`],
+/// source and model in the module docs). Per row, at the table's S: S matched to the default
+/// Newton tolerance (10⁻⁶), ε within [`TOL_ECCENTRICITY`], φ within [`TOL_ATTITUDE_DEG`],
 /// and each of K_xx, K_xy, K_yx, K_yy, B_xx, B_xy, B_yx (against the table's B_xy), B_yy
 /// within [`TOL_COEFF_ABS`] + [`TOL_COEFF_REL`]·|table| (each tolerance's budget is at its
 /// constant). Prints ours against the table per row.
@@ -143,10 +132,7 @@ fn two_groove_bearing(l_over_d: f64, n_circumferential: usize) -> JournalBearing
 fn two_axial_groove_coefficients_match_lund_thomsen() {
     let (n, m) = GRID;
     let mut ws = ReynoldsWorkspace::new(GridSpec::new(n, m), SolverSettings::default()).unwrap();
-    let eq_settings = EquilibriumSettings {
-        tolerance: EQUILIBRIUM_TOLERANCE,
-        ..EquilibriumSettings::default()
-    };
+    let eq_settings = EquilibriumSettings::default();
     let names = ["Kxx", "Kxy", "Kyx", "Kyy", "Bxx", "Bxy", "Byx", "Byy"];
     let mut failures = Vec::new();
     let mut worst = [0.0f64; 3]; // ε, φ, coefficient (absolute)
@@ -154,7 +140,7 @@ fn two_axial_groove_coefficients_match_lund_thomsen() {
         "Lund & Thomsen (1978) two-axial-groove bearing: ours / table, load frame, {n} x {m}"
     );
     for (ld, rows) in [(0.5, &LT_LD_HALF), (1.0, &LT_LD_ONE)] {
-        let b = two_groove_bearing(ld, n);
+        let b = two_groove_bearing(ld);
         for r in rows.iter() {
             let n_rev = OMEGA / (2.0 * PI);
             let w =
@@ -175,10 +161,7 @@ fn two_axial_groove_coefficients_match_lund_thomsen() {
                 &b,
                 &st,
                 Cavitation::SwiftStieber,
-                PerturbationSteps {
-                    position: POSITION_STEP,
-                    velocity: 1e-3,
-                },
+                PerturbationSteps::default(),
             )
             .unwrap();
             let k = co.stiffness_dimensionless_load_frame;
@@ -199,7 +182,7 @@ fn two_axial_groove_coefficients_match_lund_thomsen() {
                 .collect();
             eprintln!("    {}", line.join("  "));
             let tag = format!("L/D {ld} S {}", r.0);
-            if (sol.sommerfeld / r.0 - 1.0).abs() > 1.01 * EQUILIBRIUM_TOLERANCE {
+            if (sol.sommerfeld / r.0 - 1.0).abs() > 1.01 * eq_settings.tolerance {
                 failures.push(format!("{tag}: S {}", sol.sommerfeld));
             }
             let de = (eq.eccentricity - r.1).abs();
@@ -226,4 +209,68 @@ fn two_axial_groove_coefficients_match_lund_thomsen() {
         worst[0], worst[1], worst[2]
     );
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Maximum over consecutive samples of |F(φ_{k+1}) − F(φ_k)| and its median, for the
+/// grooved film force at `samples` + 1 journal angles φ_k = φ₀ + k·(2π/n)/samples (ε fixed):
+/// the grid moves with the journal, so over the sweep every groove edge crosses exactly one
+/// node. Also returns the load at φ₀.
+fn force_increments(n: usize, samples: usize, cavitation: Cavitation) -> (f64, f64, f64) {
+    let settings = SolverSettings {
+        tolerance: 1e-13,
+        warm_start: false,
+        ..SolverSettings::default()
+    };
+    let mut ws = ReynoldsWorkspace::new(GridSpec::new(n, 10), settings).unwrap();
+    let b = two_groove_bearing(1.0);
+    let (eps, phi0) = (0.4, -1.0);
+    let span = std::f64::consts::TAU / n as f64;
+    let mut prev: Option<[f64; 2]> = None;
+    let mut steps = Vec::with_capacity(samples);
+    let mut load = 0.0;
+    for k in 0..=samples {
+        let phi = phi0 + span * k as f64 / samples as f64;
+        let st = JournalState::from_polar(eps, phi, OMEGA);
+        let s = ws.solve(&b, &st, cavitation).unwrap();
+        if k == 0 {
+            load = s.load_n;
+        }
+        if let Some(p) = prev {
+            steps.push((s.force_n[0] - p[0]).hypot(s.force_n[1] - p[1]));
+        }
+        prev = Some(s.force_n);
+    }
+    let max = steps.iter().cloned().fold(0.0f64, f64::max);
+    steps.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    (max, steps[steps.len() / 2], load)
+}
+
+/// Oracle: the grooved film force is a continuous function of the journal position with
+/// bounded difference quotients. Two 20° grooves (the Lund–Thomsen bearing, L/D = 1),
+/// ε = 0.4, 200 journal angles over one node spacing (180 × 10 grid, solver tolerance 10⁻¹³,
+/// cold starts): each groove edge crosses one node. A smooth force changes by about
+/// W·Δφ per sample, all increments alike (the force turns with the journal); a staircase
+/// step (nodes entering or leaving the grooves) is one increment far above the others.
+/// Tolerance: every increment within 1.1× the median (the smooth variation of the
+/// increment over one node spacing is well under 1 %; a kink of the derivative at a node
+/// crossing, which the cut cells leave at O(Δθ), shows as a few %) plus 10⁻⁹ W (solver
+/// round-off: 10⁻¹³ relative residual amplified by the iteration's conditioning). Both
+/// Swift–Stieber (projected SOR) and half-Sommerfeld (linear SOR, clipped). Measured:
+/// largest / median 1.0036 (Swift–Stieber) and 1.009 (half-Sommerfeld); the node-held
+/// grooves this replaced failed it with a largest increment of 2.2·10⁻² W against a median
+/// of 1.7·10⁻⁴ W (Swift–Stieber: both grooves' edges cross a node at the same sample).
+#[test]
+fn grooved_force_is_continuous_in_the_journal_angle() {
+    for cav in [Cavitation::SwiftStieber, Cavitation::HalfSommerfeld] {
+        let (max, median, load) = force_increments(180, 200, cav);
+        eprintln!(
+            "{cav:?}: largest increment {:.3e} W, median {:.3e} W (W = {load:.1} N)",
+            max / load,
+            median / load
+        );
+        assert!(
+            max <= 1.1 * median + 1e-9 * load,
+            "{cav:?}: jump {max} N against median {median} N (W = {load} N)"
+        );
+    }
 }

@@ -3,8 +3,7 @@
 
 use super::film::{FilmKernel, FilmModel};
 use super::{
-    angle_distance, grid_stretch, Cavitation, GridSpec, JournalBearing, JournalState,
-    ReynoldsError, SolverSettings,
+    grid_stretch, Cavitation, GridSpec, JournalBearing, JournalState, ReynoldsError, SolverSettings,
 };
 use crate::error::InputError;
 use std::f64::consts::{PI, TAU};
@@ -98,6 +97,56 @@ pub struct StaticSolution {
     pub residual: f64,
 }
 
+/// A groove edge between a free node and its neighbour ([`ReynoldsWorkspace::groove_cuts`]):
+/// the edge is a Dirichlet boundary at the fraction δ/h of the node spacing h from the node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrooveCut {
+    /// δ/h ∈ (0, 1]: distance from the node to the edge over the node spacing (1: the edge
+    /// on the neighbour, the node-held groove).
+    pub fraction: f64,
+    /// Axial rows j < rows (from the mid-plane) the edge applies to: the groove's length.
+    pub rows: usize,
+}
+
+/// The groove edges next to one column (see `ReynoldsWorkspace::cut_fe`).
+#[derive(Debug, Clone, Copy)]
+struct Cut {
+    fe: f64,
+    pe: f64,
+    re: usize,
+    fw: f64,
+    pw: f64,
+    rw: usize,
+}
+
+impl Cut {
+    /// Stencil of a free node in row j next to a groove edge: the east and west
+    /// coefficients and neighbour values with the ghost treatment (Gibou et al. 2002) of a
+    /// cut side — the neighbour across the edge replaced by the linear extrapolation through
+    /// the edge value P_s at the distance δ, i.e. the coefficient a·h/δ on the value P_s —
+    /// and 1/diagonal, with `other` the sum of the axial coefficients.
+    #[inline]
+    fn stencil(
+        &self,
+        j: usize,
+        (ae, ve): (f64, f64),
+        (aw, vw): (f64, f64),
+        other: f64,
+    ) -> (f64, f64, f64, f64, f64) {
+        let (ae, ve) = if j < self.re {
+            (ae * self.fe, self.pe)
+        } else {
+            (ae, ve)
+        };
+        let (aw, vw) = if j < self.rw {
+            (aw * self.fw, self.pw)
+        } else {
+            (aw, vw)
+        };
+        (ae, ve, aw, vw, 1.0 / (ae + aw + other))
+    }
+}
+
 /// Reusable solver workspace for one grid. `new` allocates; [`ReynoldsWorkspace::solve`]
 /// allocates nothing.
 ///
@@ -153,6 +202,19 @@ pub struct ReynoldsWorkspace {
     /// Whether column i holds a fixed node.
     col_fixed: Vec<bool>,
     any_fixed: bool,
+    /// Cut-cell groove edges (see [`ReynoldsWorkspace::groove_cuts`]): per column, for the
+    /// east and the west neighbour, the ghost factor h/δ (≥ 1) of the edge at the fractional
+    /// distance δ from the node (h the node spacing), the dimensionless edge pressure, and
+    /// the number of rows j < rows it applies to (0: no cut).
+    cut_fe: Vec<f64>,
+    cut_pe: Vec<f64>,
+    cut_re: Vec<usize>,
+    cut_fw: Vec<f64>,
+    cut_pw: Vec<f64>,
+    cut_rw: Vec<usize>,
+    /// Rows of column i with a cut (max of the east and west rows; 0: none).
+    cut_rows: Vec<usize>,
+    any_cut: bool,
     /// Direct solver: cos(κ_k j) (k·m + j), λ_k, mode weights a_k, scratch.
     cos_kj: Vec<f64>,
     lambda: Vec<f64>,
@@ -230,6 +292,14 @@ impl ReynoldsWorkspace {
             kind: vec![FREE; n * m],
             col_fixed: vec![false; n],
             any_fixed: false,
+            cut_fe: vec![1.0; n],
+            cut_pe: vec![0.0; n],
+            cut_re: vec![0; n],
+            cut_fw: vec![1.0; n],
+            cut_pw: vec![0.0; n],
+            cut_rw: vec![0; n],
+            cut_rows: vec![0; n],
+            any_cut: false,
             cos_kj,
             lambda,
             mode_a,
@@ -588,6 +658,12 @@ impl ReynoldsWorkspace {
         self.kind.fill(FREE);
         self.col_fixed.fill(false);
         self.any_fixed = false;
+        if self.any_cut {
+            self.cut_re.fill(0);
+            self.cut_rw.fill(0);
+            self.cut_rows.fill(0);
+            self.any_cut = false;
+        }
         if cavitation == Cavitation::RaimondiBoyd
             || (cavitation == Cavitation::Jfo && bearing.grooves.is_empty())
         {
@@ -624,27 +700,78 @@ impl ReynoldsWorkspace {
                 self.fill[ih * m + j] = 1.0;
             }
         }
+        // Signed angle from the groove centre, in (−π, π].
+        let signed = |t: f64, c: f64| PI - (PI - (t - c)).rem_euclid(TAU);
         for g in &bearing.grooves {
             let ps = g.supply_pressure_pa / self.pressure_scale;
             let zmax = g.length_fraction * m as f64; // in units of Δζ
-            let mut nearest = 0;
-            let mut best = f64::INFINITY;
-            let mut any = false;
+            let rows = ((zmax.floor() as usize) + 1).min(m);
+            let half = 0.5 * g.width_rad;
             for i in 0..n {
-                let d = angle_distance(self.theta[i], g.center_rad);
-                if d < best {
-                    best = d;
-                    nearest = i;
-                }
-                if d <= 0.5 * g.width_rad {
-                    any = true;
+                let d = signed(self.theta[i], g.center_rad);
+                if d.abs() <= half {
                     self.fix_column(i, zmax, ps);
+                    continue;
                 }
-            }
-            if !any {
-                self.fix_column(nearest, zmax, ps);
+                // A free node whose east (west) interval holds the groove's first (last)
+                // edge: the edge is a Dirichlet boundary at the fractional distance δ. The
+                // intervals next to the edges are far from the wrap at ±π (half < π/2).
+                if d < -half {
+                    let de = signed(self.theta[(i + 1) % n], g.center_rad);
+                    if de >= -half {
+                        let f = (de - d) / (-half - d);
+                        if self.cut_re[i] == 0 || f > self.cut_fe[i] {
+                            self.cut_fe[i] = f;
+                            self.cut_pe[i] = ps;
+                            self.cut_re[i] = rows;
+                        }
+                    }
+                } else {
+                    let dw = signed(self.theta[(i + n - 1) % n], g.center_rad);
+                    if dw <= half {
+                        let f = (d - dw) / (d - half);
+                        if self.cut_rw[i] == 0 || f > self.cut_fw[i] {
+                            self.cut_fw[i] = f;
+                            self.cut_pw[i] = ps;
+                            self.cut_rw[i] = rows;
+                        }
+                    }
+                }
+                let r = self.cut_re[i].max(self.cut_rw[i]);
+                if r > 0 {
+                    self.cut_rows[i] = r;
+                    self.any_cut = true;
+                }
             }
         }
+    }
+
+    /// The cut-cell data of column i.
+    #[inline]
+    fn cut(&self, i: usize) -> Cut {
+        Cut {
+            fe: self.cut_fe[i],
+            pe: self.cut_pe[i],
+            re: self.cut_re[i],
+            fw: self.cut_fw[i],
+            pw: self.cut_pw[i],
+            rw: self.cut_rw[i],
+        }
+    }
+
+    /// The cut-cell groove edges next to circumferential node i in the last solve:
+    /// `[east, west]`, each `Some` when node i is free and a groove edge lies in its east
+    /// (west) interval. `[None, None]` without grooves.
+    pub fn groove_cuts(&self, i: usize) -> [Option<GrooveCut>; 2] {
+        let e = (self.cut_re[i] > 0).then(|| GrooveCut {
+            fraction: 1.0 / self.cut_fe[i],
+            rows: self.cut_re[i],
+        });
+        let w = (self.cut_rw[i] > 0).then(|| GrooveCut {
+            fraction: 1.0 / self.cut_fw[i],
+            rows: self.cut_rw[i],
+        });
+        [e, w]
     }
 
     fn fix_column(&mut self, i: usize, zmax: f64, value: f64) {
@@ -809,6 +936,7 @@ impl ReynoldsWorkspace {
                 self.rhs[i],
                 self.inv_d[i],
             );
+            let cut = self.cut(i);
             let (before, rest) = self.p.split_at_mut(i * m);
             let (cur, after) = rest.split_at_mut(m);
             let east: &[f64] = if i + 1 < n { &after[..m] } else { &before[..m] };
@@ -819,6 +947,7 @@ impl ReynoldsWorkspace {
             };
             let kind = &self.kind[i * m..(i + 1) * m];
             let fixed_col = self.col_fixed[i];
+            let cut_rows = self.cut_rows[i];
             let mut j = (colour + i) % 2;
             while j < m {
                 if fixed_col && kind[j] != FREE {
@@ -827,7 +956,13 @@ impl ReynoldsWorkspace {
                 }
                 let pn = if j + 1 < m { cur[j + 1] } else { 0.0 };
                 let ps = if j > 0 { cur[j - 1] } else { cur[1] };
-                let g = (ce * east[j] + cw * west[j] + ca * (pn + ps) - f) * inv_d;
+                let g = if j < cut_rows {
+                    let (ae, ve, aw, vw, id) =
+                        cut.stencil(j, (ce, east[j]), (cw, west[j]), 2.0 * ca);
+                    (ae * ve + aw * vw + ca * (pn + ps) - f) * id
+                } else {
+                    (ce * east[j] + cw * west[j] + ca * (pn + ps) - f) * inv_d
+                };
                 let old = cur[j];
                 if CHECK {
                     let target = if PROJECT { g.max(0.0) } else { g };
@@ -857,6 +992,7 @@ impl ReynoldsWorkspace {
         let (n, m) = (self.grid.n_circumferential, self.grid.n_axial);
         let (mut rmax, mut pmax) = (0.0f64, 0.0f64);
         for i in 0..n {
+            let cut = self.cut(i);
             let (before, rest) = self.p.split_at_mut(i * m);
             let (cur, after) = rest.split_at_mut(m);
             let east: &[f64] = if i + 1 < n { &after[..m] } else { &before[..m] };
@@ -875,6 +1011,7 @@ impl ReynoldsWorkspace {
             );
             let (f, inv_d) = (&self.nrhs[r.clone()], &self.ninv_d[r]);
             let fixed_col = self.col_fixed[i];
+            let cut_rows = self.cut_rows[i];
             let mut j = (colour + i) % 2;
             while j < m {
                 if fixed_col && kind[j] != FREE {
@@ -883,8 +1020,13 @@ impl ReynoldsWorkspace {
                 }
                 let pn = if j + 1 < m { cur[j + 1] } else { 0.0 };
                 let ps = if j > 0 { cur[j - 1] } else { cur[1] };
-                let g =
-                    (ce[j] * east[j] + cw[j] * west[j] + cn[j] * pn + cs[j] * ps - f[j]) * inv_d[j];
+                let g = if j < cut_rows {
+                    let (ae, ve, aw, vw, id) =
+                        cut.stencil(j, (ce[j], east[j]), (cw[j], west[j]), cn[j] + cs[j]);
+                    (ae * ve + aw * vw + cn[j] * pn + cs[j] * ps - f[j]) * id
+                } else {
+                    (ce[j] * east[j] + cw[j] * west[j] + cn[j] * pn + cs[j] * ps - f[j]) * inv_d[j]
+                };
                 let old = cur[j];
                 if CHECK {
                     let target = if PROJECT { g.max(0.0) } else { g };
@@ -951,8 +1093,25 @@ impl ReynoldsWorkspace {
                     }
                     let pn = if j + 1 < m { self.p[k + 1] } else { 0.0 };
                     let ps = if j > 0 { self.p[k - 1] } else { self.p[k + 1] };
-                    let nb = ce * self.p[ie * m + j] + cw * self.p[iw * m + j] + ca * (pn + ps);
-                    let up = inflow * self.fill[iu * m + j];
+                    let (nb, up, inv_d) = if j < self.cut_rows[i] {
+                        // A groove edge across the upstream face supplies a full film.
+                        let (ae, ve, aw, vw, id) = self.cut(i).stencil(
+                            j,
+                            (ce, self.p[ie * m + j]),
+                            (cw, self.p[iw * m + j]),
+                            2.0 * ca,
+                        );
+                        let up_cut = if forward {
+                            j < self.cut_rw[i]
+                        } else {
+                            j < self.cut_re[i]
+                        };
+                        let t_up = if up_cut { 1.0 } else { self.fill[iu * m + j] };
+                        (ae * ve + aw * vw + ca * (pn + ps), inflow * t_up, id)
+                    } else {
+                        let nb = ce * self.p[ie * m + j] + cw * self.p[iw * m + j] + ca * (pn + ps);
+                        (nb, inflow * self.fill[iu * m + j], inv_d)
+                    };
                     // Full film: d P − nb = −(own − up + hd2) … i.e. D(P) = own·1 − up + hd2.
                     let g = (nb - (own - up + hd2)) * inv_d;
                     let old = self.p[k];
@@ -1115,6 +1274,44 @@ impl ReynoldsWorkspace {
                 couette += w / self.h[i] * tz / (dz * m as f64);
             } else {
                 couette += w / self.h[i];
+            }
+        }
+        if self.any_cut {
+            // Cut cells: the trapezoid weight of a node next to a groove edge assumes a
+            // linear pressure over its whole interval; the ghost solution is linear from the
+            // node to the edge at δ and equal to the edge value beyond. Replace the node's
+            // half-interval share (w/2)(P − P_s) by (w/2)(δ/h)(P − P_s): continuous as the
+            // edge crosses a node (δ → 0: P → P_s; δ = h: no change).
+            for i in 0..n {
+                if self.cut_rows[i] == 0 {
+                    continue;
+                }
+                let (sn, cs) = self.theta[i].sin_cos();
+                let half_w = 0.5 * self.weight[i];
+                for (fac, pe, rows) in [
+                    (self.cut_fe[i], self.cut_pe[i], self.cut_re[i]),
+                    (self.cut_fw[i], self.cut_pw[i], self.cut_rw[i]),
+                ] {
+                    for j in 0..rows {
+                        let k = i * m + j;
+                        if self.kind[k] != FREE {
+                            continue;
+                        }
+                        let corr = -half_w * (1.0 - 1.0 / fac) * (self.p[k] - pe);
+                        let shear = if general {
+                            kern.poiseuille_shear(self.h[i] + self.delta_c(i, j))
+                        } else {
+                            1.0
+                        };
+                        fx += corr * wz(j) * cs;
+                        fy += corr * wz(j) * sn;
+                        fp += corr * wz(j) * shear * self.dh[i];
+                        if j == 0 {
+                            mx += corr * cs;
+                            my += corr * sn;
+                        }
+                    }
+                }
             }
         }
         let area = 2.0 * ps * r * r;
