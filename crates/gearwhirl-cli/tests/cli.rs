@@ -49,7 +49,10 @@ fn bad_input_exits_2_names_the_field_and_writes_nothing() {
             &["--set", "integration.steps_per_revolution=0"],
             "integration.steps_per_revolution",
         ),
-        (&["--set", "model.film_law=finite-element"], "unknown variant"),
+        (
+            &["--set", "model.film_law=finite-element"],
+            "unknown variant",
+        ),
         (&["--preset", "pump"], "pump"),
         (
             &[
