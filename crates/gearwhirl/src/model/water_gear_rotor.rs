@@ -600,8 +600,8 @@ impl Default for BushSettings {
             modulus_pa: 7.8e6,
             poisson: 0.47,
             thickness_m: 0.01,
-            relaxation: 1.0,
-            max_sweeps: 30,
+            relaxation: 0.5,
+            max_sweeps: 60,
             tolerance: 1e-6,
         }
     }

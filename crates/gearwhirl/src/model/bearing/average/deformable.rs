@@ -333,10 +333,13 @@ impl DeformableShortFilm {
             }
             for k in 0..n {
                 let r = target[k] - delta[k];
-                let jac = 1.0 - d0 * slope[k];
+                // Newton on the local Winkler part where the pressure falls with the film
+                // (dP/dH̃ < 0, the physical branch: jac > 1); a plain relaxed fixed-point step
+                // where it does not (a rising contact factor can make 1 − d₀ dP/dH̃ ≤ 0, and a
+                // Newton step there would throw the film open without bound).
+                let jac = (1.0 - d0 * slope[k]).max(1.0);
                 // Keep the film open (Δ ≥ −H̃/2) whatever the signs of the row.
-                delta[k] =
-                    (delta[k] + self.settings.relaxation * r / jac.max(1e-12)).max(-h0[k] * 0.5);
+                delta[k] = (delta[k] + self.settings.relaxation * r / jac).max(-h0[k] * 0.5);
             }
             status.sweeps += 1;
         }
