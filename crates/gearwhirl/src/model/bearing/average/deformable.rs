@@ -251,14 +251,25 @@ impl DeformableShortFilm {
         let n = self.points();
         let mut film = [0.0; MAX_GRID_POINTS];
         let mut contact = [0.0; MAX_GRID_POINTS];
-        let status = self.solve(x, y, xd, yd, &mut deformation[..n], &mut film, &mut contact);
+        let mut rigid = [[0.0; 2]; MAX_GRID_POINTS];
+        let status = self.solve(
+            x,
+            y,
+            xd,
+            yd,
+            &mut deformation[..n],
+            &mut film,
+            &mut contact,
+            &mut rigid,
+        );
         for k in 0..n {
             pressure[k] = film[k] + contact[k];
         }
         status
     }
 
-    /// The coupling iteration; leaves Δ in `delta` and P (film, contact) at that Δ.
+    /// The coupling; leaves Δ in `delta`, P (film, contact) at that Δ in `film`, `contact`,
+    /// and the total P of the rigid film (Δ = 0) in `rigid`.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
@@ -269,7 +280,11 @@ impl DeformableShortFilm {
         delta: &mut [f64],
         film: &mut [f64; MAX_GRID_POINTS],
         contact: &mut [f64; MAX_GRID_POINTS],
+        rigid: &mut [[f64; 2]; MAX_GRID_POINTS],
     ) -> CouplingStatus {
+        if self.row.len() == 1 {
+            return self.solve_winkler(x, y, xd, yd, delta, film, contact, rigid);
+        }
         let n = self.points();
         let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
         let mut h0 = [0.0; MAX_GRID_POINTS];
@@ -297,6 +312,9 @@ impl DeformableShortFilm {
                 contact[k] = pc;
                 total[k] = pf + pc;
                 slope[k] = dp;
+                if status.sweeps == 0 {
+                    rigid[k] = [pf, pc];
+                }
             }
             if status.sweeps == self.settings.max_sweeps {
                 break;
@@ -346,26 +364,179 @@ impl DeformableShortFilm {
         status
     }
 
+    /// The Winkler coupling: n independent scalar equations F(Δ) = Δ − d₀P(H̃₀ + Δ) = 0
+    /// (module docs), each solved by Newton's method safeguarded by a bracket: F(0) =
+    /// −d₀P(H̃₀) ≤ 0, and the upper end b = d₀P(H̃₀), doubled until F(b) > 0 (P ~ H̃⁻³ falls
+    /// for large films), so a root is always enclosed, whatever the sign of ∂P/∂H̃ (a rising
+    /// contact factor can make F′ < 0, where an unbracketed Newton or fixed-point step would
+    /// run away). Iterations per point ≤ `max_sweeps`; `sweeps` reports the largest count.
+    /// Stops a point when |F| ≤ 0.1·tol·d₀P (its own target; a small Newton correction is no
+    /// test where P is steep), or when the bracket has closed to 10⁻³·tol·b without F → 0: the factor fits jump at some films (the Wu–Zheng contact factor at
+    /// H = 3, the flow factors' clamp at H = 0.5), so P(H̃) and F(Δ) jump, and where F jumps
+    /// across 0 there is no root; Δ is then the film of the jump (continuous in the state)
+    /// and P the consistent Δ/d₀ (between the one-sided values, continuous as the point
+    /// enters or leaves the jump; such points satisfy Δ = d₀P exactly). `relaxation` is not used here.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_winkler(
+        &self,
+        x: f64,
+        y: f64,
+        xd: f64,
+        yd: f64,
+        delta: &mut [f64],
+        film: &mut [f64; MAX_GRID_POINTS],
+        contact: &mut [f64; MAX_GRID_POINTS],
+        rigid: &mut [[f64; 2]; MAX_GRID_POINTS],
+    ) -> CouplingStatus {
+        let n = self.points();
+        let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
+        let d0 = self.row[0];
+        let cap = self.settings.max_sweeps;
+        let mut status = CouplingStatus {
+            sweeps: 0,
+            residual: 0.0,
+            converged: true,
+        };
+        let (mut rmax, mut tmax) = (0.0f64, 0.0f64);
+        for k in 0..n {
+            let (c, s) = (self.cos[k], self.sin[k]);
+            let h0 = 1.0 - x * c - y * s;
+            let g = 0.5 * (by * c - bx * s);
+            let w = 0.5 * (y * c - x * s);
+            let (pf0, pc0, dp0) = self.pressure(h0, g, w);
+            rigid[k] = [pf0, pc0];
+            let p0 = pf0 + pc0;
+            let mut iterations = 0;
+            let mut ok = true;
+            let mut on_jump = false;
+            let (z, pf, pc) = if d0 == 0.0 || p0 <= 0.0 {
+                (0.0, pf0, pc0)
+            } else {
+                // Bracket [a, b] with F(a) ≤ 0 < F(b).
+                let (mut a, mut b) = (0.0, d0 * p0);
+                let mut last = self.pressure(h0 + b, g, w);
+                let mut fb = b - d0 * (last.0 + last.1);
+                while fb <= 0.0 && iterations < cap {
+                    a = b;
+                    b *= 2.0;
+                    last = self.pressure(h0 + b, g, w);
+                    fb = b - d0 * (last.0 + last.1);
+                    iterations += 1;
+                }
+                let ftol = 0.1 * self.settings.tolerance;
+                let width_tol = 1e-3 * self.settings.tolerance * b;
+                let bracketed = fb > 0.0;
+                let mut done = false;
+                // The factor breakpoints inside the bracket: the root is either a jump of F
+                // across 0 (done) or on one side, which becomes the bracket, so Newton below
+                // never meets a jump.
+                let mut z = 0.0;
+                for &hb in self.level1.breakpoints() {
+                    let zb = hb - h0;
+                    if !(bracketed && zb > a && zb < b) || done {
+                        continue;
+                    }
+                    let (lo, hi) = (hb * (1.0 - 1e-12) - h0, hb * (1.0 + 1e-12) - h0);
+                    let pl = self.pressure(h0 + lo, g, w);
+                    let ph = self.pressure(h0 + hi, g, w);
+                    iterations += 2;
+                    if lo - d0 * (pl.0 + pl.1) > 0.0 {
+                        b = lo.max(a);
+                    } else if hi - d0 * (ph.0 + ph.1) <= 0.0 {
+                        a = hi.min(b);
+                    } else {
+                        z = zb;
+                        last = self.pressure(h0 + z, g, w);
+                        done = true;
+                        on_jump = true;
+                    }
+                }
+                // Newton from the F ≤ 0 end (P ~ H̃⁻³ is convex, so F is concave and
+                // increasing on the physical branch, and Newton from below approaches the
+                // root monotonically).
+                let (mut f, mut df) = if done {
+                    (0.0, 1.0)
+                } else if a == 0.0 {
+                    (-d0 * p0, 1.0 - d0 * dp0)
+                } else {
+                    z = a;
+                    last = self.pressure(h0 + z, g, w);
+                    iterations += 1;
+                    (z - d0 * (last.0 + last.1), 1.0 - d0 * last.2)
+                };
+                while bracketed && !done && iterations < cap {
+                    let mut zn = z - f / df;
+                    if !(zn > a && zn < b) || !df.is_finite() || df <= 0.0 {
+                        zn = 0.5 * (a + b);
+                    }
+                    z = zn;
+                    last = self.pressure(h0 + z, g, w);
+                    f = z - d0 * (last.0 + last.1);
+                    df = 1.0 - d0 * last.2;
+                    if f > 0.0 {
+                        b = z;
+                    } else {
+                        a = z;
+                    }
+                    iterations += 1;
+                    // |F| small against this point's own target d₀P (a Newton correction
+                    // alone can be tiny where P is steep while F is not).
+                    done = f.abs() <= ftol * (d0 * (last.0 + last.1)).max(1e-12);
+                    if !done && b - a < width_tol {
+                        // The bracket closed without F → 0: F jumps across zero here.
+                        done = true;
+                        on_jump = true;
+                    }
+                }
+                ok = done;
+                if on_jump {
+                    // On a jump of P the consistent pressure is Δ/d₀ (between the one-sided
+                    // values): it makes P continuous as a point enters or leaves the jump.
+                    (z, z / d0 - last.1, last.1)
+                } else {
+                    (z, last.0, last.1)
+                }
+            };
+            delta[k] = z;
+            film[k] = pf;
+            contact[k] = pc;
+            let target = d0 * (pf + pc);
+            rmax = rmax.max((target - z).abs());
+            tmax = tmax.max(target.abs());
+            status.sweeps = status.sweeps.max(iterations);
+            status.converged &= ok;
+        }
+        status.residual = rmax / tmax.max(1e-12);
+        status.converged &= status.residual <= self.settings.tolerance;
+        status
+    }
+
     /// Film and contact forces on the journal (units of F_B, unit positive spin, state in
     /// units of C) with the coupling status.
     pub fn evaluate(&self, x: f64, y: f64, xd: f64, yd: f64) -> DeformableForces {
-        let rigid = self.level1.evaluate(x, y, xd, yd);
+        let rigid_force = self.level1.evaluate(x, y, xd, yd);
         let n = self.points();
         let mut delta = [0.0; MAX_GRID_POINTS];
         let mut film = [0.0; MAX_GRID_POINTS];
         let mut contact = [0.0; MAX_GRID_POINTS];
-        let status = self.solve(x, y, xd, yd, &mut delta[..n], &mut film, &mut contact);
+        let mut rigid = [[0.0; 2]; MAX_GRID_POINTS];
+        let status = self.solve(
+            x,
+            y,
+            xd,
+            yd,
+            &mut delta[..n],
+            &mut film,
+            &mut contact,
+            &mut rigid,
+        );
         // S(Δ) − S(0): the grid sum of the deformed minus the rigid pressures.
-        let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
         let mut df = [0.0; 2];
         let mut dc = [0.0; 2];
         if delta[..n].iter().any(|&d| d != 0.0) {
             for k in 0..n {
                 let (c, s) = (self.cos[k], self.sin[k]);
-                let h0 = 1.0 - x * c - y * s;
-                let (pf0, pc0, _) =
-                    self.pressure(h0, 0.5 * (by * c - bx * s), 0.5 * (y * c - x * s));
-                let (ef, ec) = (film[k] - pf0, contact[k] - pc0);
+                let (ef, ec) = (film[k] - rigid[k][0], contact[k] - rigid[k][1]);
                 df[0] -= ef * c;
                 df[1] -= ef * s;
                 dc[0] -= ec * c;
@@ -374,8 +545,14 @@ impl DeformableShortFilm {
         }
         let wt = TAU / n as f64;
         DeformableForces {
-            film: [rigid.film[0] + df[0] * wt, rigid.film[1] + df[1] * wt],
-            contact: [rigid.contact[0] + dc[0] * wt, rigid.contact[1] + dc[1] * wt],
+            film: [
+                rigid_force.film[0] + df[0] * wt,
+                rigid_force.film[1] + df[1] * wt,
+            ],
+            contact: [
+                rigid_force.contact[0] + dc[0] * wt,
+                rigid_force.contact[1] + dc[1] * wt,
+            ],
             status,
         }
     }

@@ -13,11 +13,19 @@
 //! - **Arcs.** The Gümbel condition integrates \[Q\]⁺, which has kinks where Q = 0. A smooth
 //!   film (no shear flow, b ≡ 0) has Q = A(H)·g, A > 0, g = ½(Y cos Θ − X sin Θ), so the
 //!   pressure arc is Θ ∈ (β − π, β) with β = atan2(Y, X), in closed form. With shear flow
-//!   (b = φ_s′ ≢ 0) Q = A g + φ_s′ w, w = ½(y cos Θ − x sin Θ), is sampled at
-//!   [`ROOT_SAMPLES`] equally spaced γ; each sign change is refined by safeguarded Newton
-//!   (bisection when a step leaves the bracket) to [`ROOT_STEP_TOL`]. Any number of arcs is
-//!   integrated exactly; evaluations that do not have exactly one arc are counted
-//!   ([`FastAverageShortFilm::irregular_evaluations`]).
+//!   (b = φ_s′ ≢ 0) Q = A g + φ_s′ w, w = ½(y cos Θ − x sin Θ) = ½ε sin(φ − Θ), and with
+//!   g = ½ρ sin(β − Θ), ρ = |(X, Y)|, and a bound K ≥ |b/a| over the films of this state
+//!   (a tail maximum of the table, `ShearBound`, taken at H̃_min = 1 − ε: φ_s′ decays fast
+//!   with H), Q/A = ½(ρ sin(β − Θ) + (b/a) ε sin(φ − Θ)) has the sign of sin(β − Θ) wherever
+//!   |sin(β − Θ)| > s₀ = Kε/ρ. So all zeros lie in two windows of half-width asin s₀ around
+//!   Θ = β and β − π, at whose edges Q has known opposite signs: each window is sampled with
+//!   sub-intervals no wider than 2π/[`ROOT_SAMPLES`] (one, in the common case of a thin
+//!   window). When s₀ ≥ [`MAX_WINDOW_SINE`] (a film near contact, or ρ small: a whirl near
+//!   half frequency), or the crossings found do not alternate, Q is instead sampled at
+//!   [`ROOT_SAMPLES`] equally spaced γ over the whole circle. Each sign change is refined by
+//!   safeguarded Newton (bisection when a step leaves the bracket) to [`ROOT_STEP_TOL`]. Any
+//!   number of arcs is integrated exactly; evaluations that do not have exactly one arc are
+//!   counted ([`FastAverageShortFilm::irregular_evaluations`]).
 //! - **Splits.** Each arc is split at γ = 0 and ±π (u = 0, ±1: the film minimum and maximum,
 //!   where the turbulence factor's nearest complex singularity lies) and at the angles where H̃ crosses a
 //!   breakpoint of the factor table (clamps and branch changes of the fits), so every
@@ -33,7 +41,7 @@
 use super::super::mixed::{f52_fit, ContactFactor};
 use super::super::quadrature::GaussLegendre;
 use super::super::turbulence::{Turbulence, TurbulenceModel, HIRS_M0, HIRS_N0, LAMINAR_K};
-use super::table::{FactorTable, FACTORS};
+use super::table::{FactorTable, FACTORS, TABLE_MAX_FILM, TABLE_MIN_FILM};
 use super::MixedFilm;
 use crate::error::InputError;
 use std::f64::consts::{PI, TAU};
@@ -52,9 +60,11 @@ pub const GAUSS_POINTS_TRIG: usize = 12;
 /// Equally spaced γ samples used to bracket the zeros of Q when the film has shear flow.
 pub const ROOT_SAMPLES: usize = 32;
 
-/// Newton/bisection stops when a correction of a zero is below this (rad). The force error of
-/// a zero error δ is O(δ²) (the integrand vanishes there).
-pub const ROOT_STEP_TOL: f64 = 1e-12;
+/// Newton/bisection stops when a correction of a zero (or the bracket) is below this (in u):
+/// Newton converges quadratically, so the zero returned after a correction δ is within
+/// ~δ² ≈ 1e-16, and even a bisection-limited zero error δ changes the force by only O(δ²)
+/// (the integrand vanishes there). (1e-12 cost one more evaluation per zero for nothing.)
+pub const ROOT_STEP_TOL: f64 = 1e-8;
 
 /// Iteration cap of one zero's refinement (bisection alone needs ~38 steps from a bracket of
 /// 2π/32 to 1e-12).
@@ -62,6 +72,75 @@ const ROOT_MAX_ITER: usize = 60;
 
 /// Most split points: ±u for each table breakpoint (at most 7) and the film minimum.
 const MAX_SPLITS: usize = 24;
+
+/// Mantissa bits of the bins of [`ShearBound`]: 8 bins per octave of H̃.
+const BOUND_BITS: u32 = 3;
+
+/// Window half-width sin a₀ above which the windowed bracketing gives way to the
+/// [`ROOT_SAMPLES`] scan of the whole circle (the windows would cover most of it).
+const MAX_WINDOW_SINE: f64 = 0.7;
+
+/// Safety factor on the sampled maximum of |b/a| (the table is sampled 32 times per piece;
+/// a cubic's maximum between samples exceeds the sampled one by far less than 1 %).
+const BOUND_MARGIN: f64 = 1.02;
+
+/// Tail bounds K(H̃) ≥ sup_{H̃′ ≥ H̃} |b(H̃′)/a(H̃′)| of the tabulated shear-flow and
+/// contact factors, on bins of H̃ (module docs, "Arcs"): over a film whose minimum is H̃_min,
+/// |φ_s′/A| ≤ K(H̃_min).
+#[derive(Debug, Clone, PartialEq)]
+struct ShearBound {
+    /// `TABLE_MIN_FILM.to_bits() >> (52 − BOUND_BITS)`.
+    bits_base: u64,
+    /// `tail[j]`: the bound for every H̃ ≥ the start of bin j.
+    tail: Vec<f64>,
+}
+
+impl ShearBound {
+    /// Samples the table's own interpolant (what [`FastAverageShortFilm`] evaluates), 32 times
+    /// per table piece and at both sides of each breakpoint; `None` when a(H̃) is not positive
+    /// everywhere (the sign argument needs a > 0).
+    fn new(table: &FactorTable) -> Option<Self> {
+        let shift = 52 - BOUND_BITS;
+        let bits_base = TABLE_MIN_FILM.to_bits() >> shift;
+        let bits_top = TABLE_MAX_FILM.to_bits() >> shift;
+        let nbins = (bits_top - bits_base + 1) as usize;
+        let mut bin_max = vec![0.0f64; nbins];
+        let mut record = |h: f64| -> bool {
+            let f = table.eval(h);
+            if !(f[0] > 0.0) {
+                return false;
+            }
+            let j = ((h.to_bits() >> shift) - bits_base) as usize;
+            bin_max[j.min(nbins - 1)] = bin_max[j.min(nbins - 1)].max((f[1] / f[0]).abs());
+            true
+        };
+        for (lo, hi) in table.piece_bounds() {
+            for i in 0..=32 {
+                let h = lo + (hi - lo) * i as f64 / 32.0;
+                if !record(h.clamp(TABLE_MIN_FILM, TABLE_MAX_FILM)) {
+                    return None;
+                }
+            }
+            if !(record(hi * (1.0 - 1e-15)) && record(lo * (1.0 + 1e-15))) {
+                return None;
+            }
+        }
+        let mut tail = vec![0.0; nbins];
+        let mut m = 0.0f64;
+        for j in (0..nbins).rev() {
+            m = m.max(bin_max[j]);
+            tail[j] = BOUND_MARGIN * m + 1e-12;
+        }
+        Some(ShearBound { bits_base, tail })
+    }
+
+    /// K(H̃): the bound for every film ≥ `h` (`h` ≥ [`TABLE_MIN_FILM`]).
+    #[inline]
+    fn at(&self, h: f64) -> f64 {
+        let j = ((h.to_bits() >> (52 - BOUND_BITS)).saturating_sub(self.bits_base)) as usize;
+        self.tail[j.min(self.tail.len() - 1)]
+    }
+}
 
 /// The factors at one film thickness H̃: A(H), φ_s′(H), T(Re·H̃)/φ_z(H), κ_c F_{5/2}(H).
 pub(crate) fn exact_factors(
@@ -141,6 +220,8 @@ pub struct FastAverageShortFilm {
     nodes_trig: [f64; GAUSS_POINTS_TRIG],
     weights_trig: [f64; GAUSS_POINTS_TRIG],
     shear_flow: bool,
+    /// Bounds of |b/a| for the windowed bracketing of the zeros of Q (`None`: scan always).
+    shear_bound: Option<ShearBound>,
     /// 4σ/C when asperity contact is on (the support of F_{5/2}), else 0.
     contact_edge: f64,
     /// u = tan(γ/4) at γ = −π + 2πj/[`ROOT_SAMPLES`], j = 0..=ROOT_SAMPLES.
@@ -160,6 +241,7 @@ impl Clone for FastAverageShortFilm {
             nodes_trig: self.nodes_trig,
             weights_trig: self.weights_trig,
             shear_flow: self.shear_flow,
+            shear_bound: self.shear_bound.clone(),
             contact_edge: self.contact_edge,
             sample_u: self.sample_u,
             irregular: AtomicU64::new(0),
@@ -329,6 +411,11 @@ impl FastAverageShortFilm {
             // φ_s′ ≡ 0 only for identical surfaces (equal shares and orientations).
             (1..=400).any(|i| m.roughness.shear_flow_derivative(0.025 * i as f64) != 0.0)
         });
+        let shear_bound = if shear_flow {
+            table.as_ref().and_then(ShearBound::new)
+        } else {
+            None
+        };
         let contact_edge = mixed
             .filter(|m| m.contact_scale > 0.0)
             .map(|m| 4.0 * m.sigma_over_clearance)
@@ -357,6 +444,7 @@ impl FastAverageShortFilm {
             nodes_trig,
             weights_trig,
             shear_flow,
+            shear_bound,
             contact_edge,
             sample_u,
             irregular: AtomicU64::new(0),
@@ -385,6 +473,15 @@ impl FastAverageShortFilm {
     /// positive-pressure arc (0 or ≥ 2; integrated exactly all the same).
     pub fn irregular_evaluations(&self) -> u64 {
         self.irregular.load(Ordering::Relaxed)
+    }
+
+    /// The films H̃ where a tabulated factor has a kink or a jump (sorted; empty for a
+    /// smooth laminar film).
+    pub(crate) fn breakpoints(&self) -> &[f64] {
+        match &self.table {
+            Some(t) => t.breakpoints(),
+            None => &[],
+        }
     }
 
     /// The tabulated factors (A, φ_s′, T/φ_z, κ_c F_{5/2}) at film H̃ and their derivatives
@@ -444,7 +541,10 @@ impl FastAverageShortFilm {
         if self.shear_flow {
             let mut starts = [0.0; ROOT_SAMPLES];
             let mut ends = [0.0; ROOT_SAMPLES];
-            let n = self.rough_arcs(&ctx, &mut starts, &mut ends);
+            let n = match self.window_arcs(&ctx, &mut starts, &mut ends) {
+                Some(n) => n,
+                None => self.rough_arcs(&ctx, &mut starts, &mut ends),
+            };
             for k in 0..n {
                 let f = self.film_arc(&ctx, &base, starts[k], ends[k]);
                 film[0] += f[0];
@@ -664,6 +764,87 @@ impl FastAverageShortFilm {
             }
         }
         x
+    }
+
+    /// The positive arcs of Q like [`Self::rough_arcs`], bracketing the zeros only inside the
+    /// two windows |sin(β − Θ)| ≤ s₀ = K(1 − ε)·ε/ρ around Θ = β and β − π, where they must lie
+    /// (module docs, "Arcs"); sub-intervals no wider than the scan's 2π/[`ROOT_SAMPLES`].
+    /// `None` (use the scan) when there is no bound, the windows are wide (s₀ ≥
+    /// [`MAX_WINDOW_SINE`]), or the crossings found do not alternate in sign around the circle.
+    fn window_arcs(
+        &self,
+        ctx: &Ctx,
+        starts: &mut [f64; ROOT_SAMPLES],
+        ends: &mut [f64; ROOT_SAMPLES],
+    ) -> Option<usize> {
+        let bound = self.shear_bound.as_ref()?;
+        let geo = &ctx.geo;
+        let hmin = 1.0 - geo.eps;
+        if !(hmin >= TABLE_MIN_FILM) {
+            return None;
+        }
+        let rho = ctx.bx.hypot(ctx.by);
+        let s0 = bound.at(hmin) * geo.eps / rho;
+        if !(s0 < MAX_WINDOW_SINE) {
+            return None;
+        }
+        let c0 = ((1.0 - s0) * (1.0 + s0)).sqrt();
+        let (cb, sb) = (ctx.bx / rho, ctx.by / rho);
+        let width = 2.0 * s0.asin();
+        let m = ((width / (TAU / ROOT_SAMPLES as f64)).ceil() as usize).max(1);
+        let (sd, cd) = if m == 1 {
+            (2.0 * s0 * c0, (1.0 - s0) * (1.0 + s0) - s0 * s0)
+        } else {
+            (width / m as f64).sin_cos()
+        };
+        let mut cross = [(0.0, false); ROOT_SAMPLES];
+        let mut nc = 0;
+        for (cc, sc) in [(cb, sb), (-cb, -sb)] {
+            // From Θ = centre − a₀ to centre + a₀ in m rotations.
+            let (mut c, mut s) = (cc * c0 + sc * s0, sc * c0 - cc * s0);
+            let mut u_prev = geo.u_of(c, s);
+            let mut q_prev = self.q_at(ctx, u_prev);
+            for _ in 0..m {
+                (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                let u = geo.u_of(c, s);
+                let q = self.q_at(ctx, u);
+                if (q_prev > 0.0) != (q > 0.0) {
+                    let z = if u > u_prev {
+                        self.refine_zero(ctx, u_prev, u, q_prev, q)
+                    } else {
+                        // Through the film maximum u = ±1 (one point of the film).
+                        let q1 = self.q_at(ctx, 1.0);
+                        if (q_prev > 0.0) != (q1 > 0.0) {
+                            self.refine_zero(ctx, u_prev, 1.0, q_prev, q1)
+                        } else {
+                            self.refine_zero(ctx, -1.0, u, q1, q)
+                        }
+                    };
+                    cross[nc] = (z, q > 0.0);
+                    nc += 1;
+                }
+                u_prev = u;
+                q_prev = q;
+            }
+        }
+        if nc == 0 || nc % 2 == 1 {
+            return None;
+        }
+        let cross = &mut cross[..nc];
+        cross.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let mut n = 0;
+        for i in 0..nc {
+            let next = cross[(i + 1) % nc];
+            if cross[i].1 == next.1 {
+                return None;
+            }
+            if cross[i].1 {
+                starts[n] = cross[i].0;
+                ends[n] = next.0;
+                n += 1;
+            }
+        }
+        Some(n)
     }
 
     /// The positive arcs of Q (shear-flow films) as (start, end) in u, through u = ±1 when

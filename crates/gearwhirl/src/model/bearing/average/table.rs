@@ -186,6 +186,11 @@ impl FactorTable {
         &self.breakpoints
     }
 
+    /// The pieces' ranges \[lo, hi) in increasing H̃ (the last ends at [`TABLE_MAX_FILM`]).
+    pub(crate) fn piece_bounds(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.pieces.iter().map(|p| (p.lo, p.lo + 1.0 / p.inv_width))
+    }
+
     /// The piece holding `h` (the first or last piece outside the table range).
     #[inline(always)]
     fn piece(&self, h: f64) -> &Piece {
