@@ -37,7 +37,10 @@ mod surface;
 mod tests;
 
 pub use annulus::{AnnulusMesh, AnnulusModel, CirculantCompliance};
-pub use coupling::{couple, CouplingError, CouplingReport, CouplingSettings, CouplingWorkspace};
+pub use coupling::{
+    couple, CouplingError, CouplingReport, CouplingSettings, CouplingWorkspace, RelaxationScheme,
+    AITKEN_MAX_RELAXATION, AITKEN_MIN_RELAXATION,
+};
 pub use surface::{SurfaceCompliance, SurfaceDeformer};
 
 use crate::error::{require_positive, InputError};

@@ -543,9 +543,10 @@ const COUPLING_TOL: f64 = 1e-6;
 
 /// Oracle: with the local Winkler compliance the coupled short-bearing film is a scalar
 /// fixed point per node, p (h_r + c p)³ = A, solved exactly by Newton (monotone in p).
-/// [`couple`] (relaxation 0.2) reproduces it within [`COUPLING_TOL`] of p_max at ε = 0.7 on
-/// 72 × 10 nodes, where the deformation (~70 µm) is comparable with C = 200 µm; the soft bush
-/// spreads the pressure: the peak falls and the load carried at this eccentricity falls.
+/// [`couple`] (relaxation 0.2, fixed and Aitken) reproduces it within [`COUPLING_TOL`] of
+/// p_max at ε = 0.7 on 72 × 10 nodes, where the deformation (~70 µm) is comparable with
+/// C = 200 µm; the soft bush spreads the pressure: the peak falls and the load carried at
+/// this eccentricity falls.
 #[test]
 fn winkler_coupling_matches_scalar_newton() {
     let film = OcvirkFilm::new(72, 10, 0.7);
@@ -558,59 +559,189 @@ fn winkler_coupling_matches_scalar_newton() {
     let nn = film.a.len();
     let mut rigid = vec![0.0; nn];
     film.pressure(&vec![0.0; nn], &mut rigid);
-    let (mut delta, mut p) = (vec![0.0; nn], vec![0.0; nn]);
-    let mut ws = CouplingWorkspace::new(nn);
-    let settings = CouplingSettings {
-        relaxation: 0.2,
-        tolerance: 1e-9,
-        max_iterations: 2000,
-    };
-    let report = couple(
-        &mut bush,
-        &settings,
-        &mut ws,
-        &mut delta,
-        &mut p,
-        |d: &[f64], out: &mut [f64]| {
-            film.pressure(d, out);
-            Ok::<(), ()>(())
-        },
-    )
-    .unwrap();
-    let pmax = p.iter().fold(0.0f64, |a, b| a.max(*b));
-    let mut err = 0.0f64;
-    for k in 0..nn {
-        let (a, h) = (film.a[k], film.h[k]);
-        let mut x = 0.0f64;
-        for _ in 0..100 {
-            let g = x * (h + c * x).powi(3) - a;
-            let dg = (h + c * x).powi(3) + 3.0 * c * x * (h + c * x).powi(2);
-            x -= g / dg;
+    let mut steps = Vec::new();
+    for scheme in [RelaxationScheme::Fixed, RelaxationScheme::Aitken] {
+        let (mut delta, mut p) = (vec![0.0; nn], vec![0.0; nn]);
+        let mut ws = CouplingWorkspace::new(nn);
+        let settings = CouplingSettings {
+            scheme,
+            relaxation: 0.2,
+            tolerance: 1e-9,
+            max_iterations: 2000,
+        };
+        let report = couple(
+            &mut bush,
+            &settings,
+            &mut ws,
+            &mut delta,
+            &mut p,
+            |d: &[f64], out: &mut [f64]| {
+                film.pressure(d, out);
+                Ok::<(), ()>(())
+            },
+        )
+        .unwrap();
+        let pmax = p.iter().fold(0.0f64, |a, b| a.max(*b));
+        let mut err = 0.0f64;
+        for k in 0..nn {
+            let (a, h) = (film.a[k], film.h[k]);
+            let mut x = 0.0f64;
+            for _ in 0..100 {
+                let g = x * (h + c * x).powi(3) - a;
+                let dg = (h + c * x).powi(3) + 3.0 * c * x * (h + c * x).powi(2);
+                x -= g / dg;
+            }
+            err = err.max((p[k] - x).abs() / pmax);
         }
-        err = err.max((p[k] - x).abs() / pmax);
+        let rmax = rigid.iter().fold(0.0f64, |a, b| a.max(*b));
+        let (w_el, w_rigid) = (film.load(&p), film.load(&rigid));
+        eprintln!(
+            "Winkler coupling ({scheme:?}): {} steps, residual {:.2e}, err vs Newton {err:.2e}; \
+             max delta {:.1} um; peak {:.3} -> {:.3} MPa, load {:.1} -> {:.1} N",
+            report.iterations,
+            report.residual,
+            report.max_deformation_m * 1e6,
+            rmax / 1e6,
+            pmax / 1e6,
+            w_rigid,
+            w_el
+        );
+        assert!(err < COUPLING_TOL, "{scheme:?}: {err:e}");
+        assert!(pmax < 0.8 * rmax && w_el < w_rigid);
+        steps.push(report.iterations);
     }
-    let rmax = rigid.iter().fold(0.0f64, |a, b| a.max(*b));
-    let (w_el, w_rigid) = (film.load(&p), film.load(&rigid));
-    eprintln!(
-        "Winkler coupling: {} steps, residual {:.2e}, err vs Newton {err:.2e}; max delta {:.1} um; \
-         peak {:.3} -> {:.3} MPa, load {:.1} -> {:.1} N",
-        report.iterations,
-        report.residual,
-        report.max_deformation_m * 1e6,
-        rmax / 1e6,
-        pmax / 1e6,
-        w_rigid,
-        w_el
-    );
-    assert!(err < COUPLING_TOL, "{err:e}");
-    assert!(pmax < 0.8 * rmax && w_el < w_rigid);
+    assert!(steps[1] < steps[0], "{steps:?}");
+}
+
+/// The relaxation loop of [`couple`] before the scheme was added (commit 4de674d), kept
+/// verbatim as the oracle of [`fixed_scheme_is_the_previous_relaxation_bit_for_bit`]:
+/// returns (steps, last ‖Δp‖/‖p‖) at convergence.
+fn previous_fixed_relaxation(
+    bush: &mut dyn Compliance,
+    settings: &CouplingSettings,
+    deformation_m: &mut [f64],
+    pressure_pa: &mut [f64],
+    solve: impl Fn(&[f64], &mut [f64]),
+) -> (usize, f64) {
+    let n = deformation_m.len();
+    let (mut previous, mut target) = (vec![0.0; n], vec![0.0; n]);
+    let omega = settings.relaxation;
+    solve(deformation_m, pressure_pa);
+    for it in 1..=settings.max_iterations {
+        bush.deform(pressure_pa, &mut target);
+        for (d, t) in deformation_m.iter_mut().zip(&target) {
+            *d += omega * (t - *d);
+        }
+        previous.copy_from_slice(pressure_pa);
+        solve(deformation_m, pressure_pa);
+        let (mut dp2, mut p2) = (0.0, 0.0);
+        for (p, q) in pressure_pa.iter().zip(&previous) {
+            dp2 += (p - q) * (p - q);
+            p2 += p * p;
+        }
+        let residual = (dp2 / p2).sqrt();
+        if residual < settings.tolerance {
+            return (it, residual);
+        }
+    }
+    panic!("the reference relaxation did not converge");
+}
+
+/// Oracle: the previous fixed relaxation ([`previous_fixed_relaxation`], the code before the
+/// Aitken scheme). [`RelaxationScheme::Fixed`] reproduces its deformation, pressure, step
+/// count and residual bit for bit (tolerance 0) on the Winkler short-bearing film at
+/// ε = 0.7 for ω = 0.1, 0.2, 0.3 (spec §5.6).
+#[test]
+fn fixed_scheme_is_the_previous_relaxation_bit_for_bit() {
+    let film = OcvirkFilm::new(72, 10, 0.7);
+    let mut bush = WinklerCompliance::new(&BushMaterial {
+        poisson: 0.45,
+        ..nitrile()
+    })
+    .unwrap();
+    let nn = film.a.len();
+    for omega in [0.1, 0.2, 0.3] {
+        let settings = CouplingSettings {
+            scheme: RelaxationScheme::Fixed,
+            relaxation: omega,
+            tolerance: 1e-6,
+            max_iterations: 2000,
+        };
+        let (mut d0, mut p0) = (vec![0.0; nn], vec![0.0; nn]);
+        let (steps, residual) =
+            previous_fixed_relaxation(&mut bush, &settings, &mut d0, &mut p0, |d, o| {
+                film.pressure(d, o)
+            });
+        let (mut d1, mut p1) = (vec![0.0; nn], vec![0.0; nn]);
+        let mut ws = CouplingWorkspace::new(nn);
+        let r = couple(&mut bush, &settings, &mut ws, &mut d1, &mut p1, |d, o| {
+            film.pressure(d, o);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        eprintln!("fixed {omega}: {steps} steps, residual {residual:.3e}");
+        assert_eq!((r.iterations, r.residual), (steps, residual));
+        assert_eq!(d1, d0);
+        assert_eq!(p1, p0);
+    }
+}
+
+/// Oracle: the Aitken secant on one mode. For a linear map with D·p = δ* − g(δ − δ*) at
+/// every node (gain g, a diagonal film), ω₂ = 1/(1 + g) is exact after one step, so the
+/// second step lands on the fixed point and the third step sees ‖Δp‖/‖p‖ < 10⁻¹² (round-off;
+/// δ = δ* within 10⁻¹² absolute), here with g = 20, where the fixed ω = 0.2 diverges
+/// (|1 − 0.2·21| = 3.2 per step: `NotConverged` after 50 steps).
+#[test]
+fn aitken_is_exact_on_a_single_mode() {
+    struct Identity;
+    impl Compliance for Identity {
+        fn deform(&mut self, p: &[f64], d: &mut [f64]) {
+            d.copy_from_slice(p);
+        }
+    }
+    let g = 20.0;
+    let star = [1.0, 2.0, 0.5, 3.0, 1.5, 0.25, 2.5, 4.0];
+    let solve = |d: &[f64], p: &mut [f64]| {
+        for ((p, d), s) in p.iter_mut().zip(d).zip(&star) {
+            *p = s - g * (d - s);
+        }
+        Ok::<(), ()>(())
+    };
+    for (scheme, converges) in [
+        (RelaxationScheme::Aitken, true),
+        (RelaxationScheme::Fixed, false),
+    ] {
+        let settings = CouplingSettings {
+            scheme,
+            relaxation: 0.2,
+            tolerance: 1e-12,
+            max_iterations: 50,
+        };
+        let (mut d, mut p) = ([0.0; 8], [0.0; 8]);
+        let mut ws = CouplingWorkspace::new(8);
+        let r = couple(&mut Identity, &settings, &mut ws, &mut d, &mut p, solve);
+        eprintln!("single mode, {scheme:?}: {r:?}");
+        if converges {
+            let r = r.unwrap();
+            assert!(r.iterations <= 3, "{r:?}");
+            for (d, s) in d.iter().zip(&star) {
+                assert!((d - s).abs() < 1e-12, "{d} {s}");
+            }
+        } else {
+            assert!(
+                matches!(r, Err(CouplingError::NotConverged { .. })),
+                "{r:?}"
+            );
+        }
+    }
 }
 
 /// Oracle: the 1-D coupling of the dynamics (z-mean pressure ⅔ p_mid into the FE circulant
-/// D, n = 144, nitrile on R = 50 mm) converges at the spec's settings (relaxation 0.2,
-/// ‖Δp‖/‖p‖ < 1e-4) to a state whose deformation mismatch ‖D·p − δ‖/‖D·p‖ is < 3e-3 (the
-/// relaxation leaves a mismatch of order residual/(ω(1 − ρ)), ρ the contraction; measured
-/// 1.4e-3), and the peak pressure falls against the rigid bush.
+/// D, n = 144, nitrile on R = 50 mm) converges at the spec's settings (fixed relaxation 0.2,
+/// ‖Δp‖/‖p‖ < 1e-4) and at the default (Aitken started at 0.2) to a state whose deformation
+/// mismatch ‖D·p − δ‖/‖D·p‖ is < 3e-3 (the relaxation leaves a mismatch of order
+/// residual/(ω(1 − ρ)), ρ the contraction; measured 1.4e-3 for the fixed ω), and the peak
+/// pressure falls against the rigid bush.
 #[test]
 fn circulant_coupling_of_the_z_mean_pressure_converges() {
     let film = OcvirkFilm::new(144, 1, 0.7);
@@ -623,38 +754,82 @@ fn circulant_coupling_of_the_z_mean_pressure_converges() {
         .collect();
     let mut bush =
         CirculantCompliance::from_fe(&nitrile(), 0.05, 144, AnnulusMesh::default()).unwrap();
-    let (mut delta, mut p) = (vec![0.0; 144], vec![0.0; 144]);
-    let mut ws = CouplingWorkspace::new(144);
-    let solve = |d: &[f64], out: &mut [f64]| {
-        for k in 0..144 {
-            out[k] = amid[k] / (film.h[k] + d[k]).powi(3);
+    for scheme in [RelaxationScheme::Fixed, RelaxationScheme::Aitken] {
+        let (mut delta, mut p) = (vec![0.0; 144], vec![0.0; 144]);
+        let mut ws = CouplingWorkspace::new(144);
+        let solve = |d: &[f64], out: &mut [f64]| {
+            for k in 0..144 {
+                out[k] = amid[k] / (film.h[k] + d[k]).powi(3);
+            }
+            Ok::<(), ()>(())
+        };
+        let settings = CouplingSettings {
+            scheme,
+            ..CouplingSettings::default()
+        };
+        let report = couple(&mut bush, &settings, &mut ws, &mut delta, &mut p, solve).unwrap();
+        let rigid: f64 = (0..144)
+            .map(|k| amid[k] / film.h[k].powi(3))
+            .fold(0.0, f64::max);
+        let pmax = p.iter().fold(0.0f64, |a, b| a.max(*b));
+        eprintln!(
+            "circulant coupling ({scheme:?}): {} steps, residual {:.2e}, mismatch {:.2e}, \
+             max delta {:.1} um, peak {:.3} -> {:.3} MPa",
+            report.iterations,
+            report.residual,
+            report.deformation_mismatch,
+            report.max_deformation_m * 1e6,
+            rigid / 1e6,
+            pmax / 1e6
+        );
+        assert!(report.residual < 1e-4 && report.deformation_mismatch < 3e-3);
+        assert!(pmax < rigid);
+    }
+}
+
+/// Oracle: the same single mode as [`aitken_is_exact_on_a_single_mode`] (g = 20, exact
+/// ω = 1/21) with a film solver that rejects any δ > 2δ* (standing in for a deformation that
+/// closes the film). The first step ω = 0.2 gives δ = 4.2δ* and ω = 0.1 gives 2.1δ*, both
+/// rejected; ω = 0.05 is accepted, the secant then lands on δ* and the coupling converges in
+/// 5 steps (2 rejected + 3, tolerance 10⁻¹²; δ = δ* within 10⁻¹²). `Fixed` returns the film
+/// error at the first step.
+#[test]
+fn aitken_halves_a_step_the_film_rejects() {
+    struct Identity;
+    impl Compliance for Identity {
+        fn deform(&mut self, p: &[f64], d: &mut [f64]) {
+            d.copy_from_slice(p);
         }
-        Ok::<(), ()>(())
+    }
+    let g = 20.0;
+    let star = [1.0, 2.0, 0.5, 3.0];
+    let solve = |d: &[f64], p: &mut [f64]| {
+        if d.iter().zip(&star).any(|(d, s)| *d > 2.0 * s) {
+            return Err("film closed");
+        }
+        for ((p, d), s) in p.iter_mut().zip(d).zip(&star) {
+            *p = s - g * (d - s);
+        }
+        Ok(())
     };
-    let report = couple(
-        &mut bush,
-        &CouplingSettings::default(),
-        &mut ws,
-        &mut delta,
-        &mut p,
-        solve,
-    )
-    .unwrap();
-    let rigid: f64 = (0..144)
-        .map(|k| amid[k] / film.h[k].powi(3))
-        .fold(0.0, f64::max);
-    let pmax = p.iter().fold(0.0f64, |a, b| a.max(*b));
-    eprintln!(
-        "circulant coupling: {} steps, residual {:.2e}, mismatch {:.2e}, max delta {:.1} um, peak {:.3} -> {:.3} MPa",
-        report.iterations,
-        report.residual,
-        report.deformation_mismatch,
-        report.max_deformation_m * 1e6,
-        rigid / 1e6,
-        pmax / 1e6
-    );
-    assert!(report.residual < 1e-4 && report.deformation_mismatch < 3e-3);
-    assert!(pmax < rigid);
+    let mut settings = CouplingSettings {
+        scheme: RelaxationScheme::Aitken,
+        relaxation: 0.2,
+        tolerance: 1e-12,
+        max_iterations: 50,
+    };
+    let (mut d, mut p) = ([0.0; 4], [0.0; 4]);
+    let mut ws = CouplingWorkspace::new(4);
+    let r = couple(&mut Identity, &settings, &mut ws, &mut d, &mut p, solve).unwrap();
+    eprintln!("rejected steps, Aitken: {r:?}");
+    assert_eq!(r.iterations, 5, "{r:?}");
+    for (d, s) in d.iter().zip(&star) {
+        assert!((d - s).abs() < 1e-12, "{d} {s}");
+    }
+    settings.scheme = RelaxationScheme::Fixed;
+    let (mut d, mut p) = ([0.0; 4], [0.0; 4]);
+    let e = couple(&mut Identity, &settings, &mut ws, &mut d, &mut p, solve).unwrap_err();
+    assert_eq!(e, CouplingError::Film("film closed"));
 }
 
 /// Oracle: the error variants — too few steps is `NotConverged` with the residual and the

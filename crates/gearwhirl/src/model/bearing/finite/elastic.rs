@@ -65,13 +65,14 @@ pub struct ElasticBush {
     pub model: BushModel,
     /// Material and wall thickness.
     pub material: BushMaterial,
-    /// Relaxation ω, tolerance on ‖Δp‖/‖p‖ and step limit of the coupling.
+    /// Relaxation scheme and ω, tolerance on ‖Δp‖/‖p‖ and step limit of the coupling.
     pub coupling: CouplingSettings,
 }
 
 impl ElasticBush {
     /// The spec §11 nitrile bush (E = 7.8 MPa, ν = 0.47, t = 10 mm) with the given model and
-    /// the default coupling (ω = 0.2, tolerance 10⁻⁴, 500 steps).
+    /// the default coupling (Aitken relaxation started at ω = 0.2 \[REC\], tolerance 10⁻⁴,
+    /// 500 steps).
     pub fn nitrile(model: BushModel) -> Self {
         Self {
             model,

@@ -52,11 +52,23 @@ fn node_angles_match_the_solver() {
     }
 }
 
+/// Bound on the force change of the E = 7.8 GPa bush at ε = 0.6: the film force scales
+/// locally like h⁻³, so δ_max ≈ 20 nm on h_min = C(1 − ε) = 40 µm changes it by at most
+/// ~3·δ_max/h_min = 1.5·10⁻³.
+const STIFF_FORCE_CHANGE: f64 = 2e-3;
+
 /// Oracle: the rigid solver. A bush 1000× stiffer than nitrile (E = 7.8 GPa, δ_max ≈ 20 nm
-/// = 2·10⁻⁴ C) changes the force by less than 10⁻³ relative, and the change shrinks with the
-/// compliance (the 10 000× stiffer bush changes it at least 5× less); both models.
+/// = 2·10⁻⁴ C) changes the force by less than [`STIFF_FORCE_CHANGE`] relative, and the change
+/// shrinks with the compliance (the 10 000× stiffer bush changes it at least 5× less); both
+/// models.
+///
+/// With the default Aitken coupling the influence model's change is 1.14·10⁻³; the fixed
+/// ω = 0.2 gave 9.5·10⁻⁴ because it stops short of the fixed point on so weak a coupling:
+/// the whole effect is ~10⁻³ of p, so ‖Δp‖/‖p‖ falls below 10⁻⁴ after a few steps of rate
+/// 1 − ω = 0.8, while Aitken takes ω → 1 and reaches it.
 #[test]
 fn a_stiff_bush_tends_to_the_rigid_solution() {
+    const _: () = assert!(STIFF_FORCE_CHANGE < 1.0);
     let b = bearing();
     let mut ws = workspace();
     let st = JournalState::from_polar(0.6, -1.2, OMEGA);
@@ -76,14 +88,18 @@ fn a_stiff_bush_tends_to_the_rigid_solution() {
             "{model:?}: force change {:.3e} (E = 7.8 GPa), {:.3e} (78 GPa)",
             d[0], d[1]
         );
-        assert!(d[0] < 1e-3 && d[1] < d[0] / 5.0, "{model:?}: {d:?}");
+        assert!(
+            d[0] < STIFF_FORCE_CHANGE && d[1] < d[0] / 5.0,
+            "{model:?}: {d:?}"
+        );
     }
 }
 
 /// Oracle: the Winkler law itself, δ = c·(p̄ + p_c) with c = t(1+ν)(1−2ν)/((1−ν)E),
 /// evaluated on the pressure the workspace holds after the solve. At the fixed point the
 /// returned δ matches it within 2 % of max δ (the relaxation stops at ‖Δp‖/‖p‖ < 10⁻⁴; with
-/// ω = 0.2 the remaining mismatch is ~(1−ω)/ω·10⁻⁴·(a gain) — measured in the test output);
+/// a fixed ω = 0.2 the remaining mismatch is ~(1−ω)/ω·10⁻⁴·(a gain), 6.6·10⁻⁴ measured; the
+/// default Aitken coupling leaves 1.5·10⁻⁴);
 /// the film opens by that δ, so the peak pressure falls below the rigid one.
 #[test]
 fn winkler_fixed_point_matches_the_law() {
@@ -197,4 +213,249 @@ fn one_relaxation_step_is_a_named_error() {
         .solve(&mut other, &b, &st, Cavitation::SwiftStieber)
         .unwrap_err();
     assert!(e.to_string().contains("bush.grid"), "{e}");
+}
+
+/// The short, highly loaded case of `examples/seed000-bearing-elastic.toml` at L/D = 0.4:
+/// R = 50 mm, L = 40 mm, C = 0.1 mm, water at 20 °C (Vogel), 3000 rpm, 300 N downward,
+/// the spec §11 nitrile bush (E = 7.8 MPa, ν = 0.47, t = 10 mm) through the influence
+/// operator, 120 × 12 grid, Swift–Stieber. The journal sits at ε ≈ 0.88 with δ_max ≈ 0.4 C:
+/// the coupling gain is large there.
+mod short_soft {
+    use super::*;
+    use crate::model::bearing::bush::{CouplingSettings, RelaxationScheme};
+    use crate::model::bearing::lubricant::vogel_water_viscosity_pa_s;
+
+    pub fn bearing() -> JournalBearing {
+        JournalBearing::plain(0.05, 0.04, 1e-4, vogel_water_viscosity_pa_s(20.0))
+    }
+
+    pub fn grid() -> GridSpec {
+        GridSpec::new(120, 12)
+    }
+
+    pub const LOAD: [f64; 2] = [0.0, -300.0];
+
+    pub fn bush(scheme: RelaxationScheme, relaxation: f64) -> ElasticBush {
+        let mut b = ElasticBush::nitrile(BushModel::Influence);
+        b.coupling = CouplingSettings {
+            scheme,
+            relaxation,
+            ..b.coupling
+        };
+        b
+    }
+
+    /// The runner's Newton tolerance: 10× the coupling tolerance (10⁻⁴).
+    pub fn newton() -> EquilibriumSettings {
+        EquilibriumSettings {
+            tolerance: 1e-3,
+            ..EquilibriumSettings::default()
+        }
+    }
+
+    pub fn equilibrium(
+        bush: &ElasticBush,
+    ) -> Result<(Equilibrium, StaticSolution, ElasticReport), ReynoldsError> {
+        let b = bearing();
+        let mut ws = ReynoldsWorkspace::new(grid(), SolverSettings::default()).unwrap();
+        let mut es = ElasticSolver::new(bush, &b, grid()).unwrap();
+        solve_elastic_equilibrium(
+            &mut ws,
+            &mut es,
+            &b,
+            LOAD,
+            OMEGA,
+            Cavitation::SwiftStieber,
+            &newton(),
+        )
+    }
+}
+
+/// Oracle: the load balance of the elastic Newton (tolerance 10⁻³, the runner's 10× the
+/// coupling tolerance) on the L/D = 0.4 soft-bush case of the example ([`short_soft`]).
+/// The spec's fixed ω = 0.2 first fails there (`BushNotConverged`: the mode of gain g > 9
+/// grows at |1 − 0.2(1 + g)| > 1); the Aitken relaxation started at the same ω carries the
+/// 300 N at ε ≈ 0.88 with the deformed film still open.
+#[test]
+fn aitken_converges_where_fixed_relaxation_diverges() {
+    use crate::model::bearing::bush::RelaxationScheme;
+    match short_soft::equilibrium(&short_soft::bush(RelaxationScheme::Fixed, 0.2)) {
+        Err(ReynoldsError::BushNotConverged {
+            residual,
+            iterations,
+            ..
+        }) => eprintln!(
+            "fixed 0.2: BushNotConverged after {iterations} steps, residual {residual:.3e}"
+        ),
+        other => panic!("fixed 0.2 should fail: {other:?}"),
+    }
+    let (eq, s, r) =
+        short_soft::equilibrium(&short_soft::bush(RelaxationScheme::Aitken, 0.2)).unwrap();
+    let balance = rel(s.force_n, [-short_soft::LOAD[0], -short_soft::LOAD[1]]);
+    eprintln!(
+        "aitken 0.2: eps {:.4}, Newton {} steps, last coupling {} steps (residual {:.2e}, \
+         mismatch {:.2e}), delta_max {:.3e} m, h_min {:.3e} m, balance {balance:.2e}",
+        eq.eccentricity,
+        eq.iterations,
+        r.iterations,
+        r.residual,
+        r.deformation_mismatch,
+        r.max_deformation_m,
+        r.min_film_m
+    );
+    assert!(balance <= short_soft::newton().tolerance, "{balance}");
+    assert!(r.residual < 1e-4);
+    assert!(
+        eq.eccentricity > 0.8 && eq.eccentricity < 0.95,
+        "{}",
+        eq.eccentricity
+    );
+    assert!(r.max_deformation_m > 0.2 * short_soft::bearing().radial_clearance_m);
+    assert!(r.min_film_m > 0.0);
+}
+
+/// Coupling tolerance τ of [`aitken_agrees_with_a_small_fixed_relaxation`].
+const TIGHT_COUPLING: f64 = 1e-7;
+
+/// Newton tolerance (load balance) of [`aitken_agrees_with_a_small_fixed_relaxation`]: 100τ,
+/// above the force noise of the coupling (≤ ρ/(1 − ρ)·τ = 19τ for ω = 0.05, ρ = 0.95, the
+/// rate of its slowest mode).
+const TIGHT_NEWTON: f64 = 100.0 * TIGHT_COUPLING;
+
+/// Agreement of the two equilibria. Each balances the load within [`TIGHT_NEWTON`] with a
+/// coupled force within 19τ of its fixed point, so their forces at a common position differ
+/// by ≤ 2·(10⁻⁵ + 1.9·10⁻⁶) relative; at ε ≈ 0.88 the load grows like (1 − ε²)⁻² (d ln W/dε
+/// ≈ 16 for the rigid short bearing; the soft bush lowers it, take ≥ 1), so ε, the attitude
+/// (rad) and δ_max (relative) agree within 10× that sum.
+const SCHEME_AGREEMENT: f64 = 10.0 * 2.0 * (TIGHT_NEWTON + 19.0 * TIGHT_COUPLING);
+
+/// Oracle: the fixed relaxation with a small, safe ω = 0.05 (it converges on this case; the
+/// example used it). The L/D = 0.4 soft-bush equilibrium ([`short_soft`]) with both schemes
+/// coupled to ‖Δp‖/‖p‖ < [`TIGHT_COUPLING`] and balanced to [`TIGHT_NEWTON`] has the same
+/// eccentricity, attitude and δ_max within [`SCHEME_AGREEMENT`].
+#[test]
+fn aitken_agrees_with_a_small_fixed_relaxation() {
+    use crate::model::bearing::bush::RelaxationScheme;
+    let b = short_soft::bearing();
+    let mut out = Vec::new();
+    for (scheme, omega) in [
+        (RelaxationScheme::Fixed, 0.05),
+        (RelaxationScheme::Aitken, 0.2),
+    ] {
+        let mut bush = short_soft::bush(scheme, omega);
+        bush.coupling.tolerance = TIGHT_COUPLING;
+        bush.coupling.max_iterations = 5000;
+        let mut ws = ReynoldsWorkspace::new(short_soft::grid(), SolverSettings::default()).unwrap();
+        let mut es = ElasticSolver::new(&bush, &b, short_soft::grid()).unwrap();
+        let settings = EquilibriumSettings {
+            tolerance: TIGHT_NEWTON,
+            ..EquilibriumSettings::default()
+        };
+        let (eq, s, r) = solve_elastic_equilibrium(
+            &mut ws,
+            &mut es,
+            &b,
+            short_soft::LOAD,
+            OMEGA,
+            Cavitation::SwiftStieber,
+            &settings,
+        )
+        .unwrap();
+        eprintln!(
+            "{scheme:?} {omega}: eps {:.7}, attitude {:.7} rad, delta_max {:.7e} m, load {:.5} N, \
+             Newton {} steps, last coupling {} steps, mismatch {:.2e}",
+            eq.eccentricity,
+            s.attitude_rad,
+            r.max_deformation_m,
+            s.load_n,
+            eq.iterations,
+            r.iterations,
+            r.deformation_mismatch
+        );
+        out.push((eq, s, r));
+    }
+    let ((ef, sf, rf), (ea, sa, ra)) = (out[0], out[1]);
+    let de = (ea.eccentricity - ef.eccentricity).abs();
+    let dt = (sa.attitude_rad - sf.attitude_rad).abs();
+    let dd = (ra.max_deformation_m - rf.max_deformation_m).abs() / rf.max_deformation_m;
+    eprintln!(
+        "differences: eps {de:.2e}, attitude {dt:.2e} rad, delta_max {dd:.2e} \
+         (bound {SCHEME_AGREEMENT:.1e})"
+    );
+    assert!(de < SCHEME_AGREEMENT, "{de:e}");
+    assert!(dt < SCHEME_AGREEMENT, "{dt:e}");
+    assert!(dd < SCHEME_AGREEMENT, "{dd:e}");
+}
+
+/// Oracle: the step count (film solves after the first, deterministic) on cases where the
+/// spec's fixed ω = 0.2 converges: ε = 0.6, L/D = 0.8, the nitrile bush, both bush models,
+/// tolerance 10⁻⁴, each from a rigid start with a fresh workspace. Aitken started at the same
+/// ω needs fewer steps (measured counts in the assertion message and docs/theory-bush.md).
+#[test]
+fn aitken_needs_fewer_film_solves_than_fixed_relaxation() {
+    use crate::model::bearing::bush::RelaxationScheme;
+    let b = bearing();
+    let st = JournalState::from_polar(0.6, -1.2, OMEGA);
+    for model in [BushModel::Winkler, BushModel::Influence] {
+        let mut n = [0; 2];
+        let mut load = [0.0; 2];
+        for (k, scheme) in [RelaxationScheme::Fixed, RelaxationScheme::Aitken]
+            .into_iter()
+            .enumerate()
+        {
+            let mut bush = ElasticBush::nitrile(model);
+            bush.coupling.scheme = scheme;
+            let mut ws = workspace();
+            let mut es = ElasticSolver::new(&bush, &b, grid()).unwrap();
+            let (s, r) = es
+                .solve(&mut ws, &b, &st, Cavitation::SwiftStieber)
+                .unwrap();
+            n[k] = r.iterations;
+            load[k] = s.load_n;
+        }
+        eprintln!(
+            "{model:?}: fixed 0.2 {} steps, aitken {} steps; load {:.4} / {:.4} N",
+            n[0], n[1], load[0], load[1]
+        );
+        assert!(n[1] < n[0], "{model:?}: fixed {} aitken {}", n[0], n[1]);
+    }
+}
+
+/// The study key `bush.relaxation_scheme`: the default is `aitken`, `fixed` selects the
+/// spec's fixed ω, and an unknown value is an input error naming the key and both allowed
+/// values (oracle: the key table of `finite/study.rs`; exact strings).
+#[test]
+fn relaxation_scheme_study_key() {
+    use super::study::BearingStudy;
+    use crate::model::bearing::bush::RelaxationScheme;
+    let set = |v: &str| vec![("bush.relaxation_scheme".to_string(), v.to_string())];
+    let default = BearingStudy::load(None, "test", &[]).unwrap();
+    assert_eq!(
+        default.elastic_bush().unwrap().coupling.scheme,
+        RelaxationScheme::Aitken
+    );
+    let fixed = BearingStudy::load(None, "test", &set("fixed")).unwrap();
+    assert_eq!(
+        fixed.elastic_bush().unwrap().coupling.scheme,
+        RelaxationScheme::Fixed
+    );
+    let text = "preset = \"journal-bearing\"\n[bush]\nrelaxation_scheme = \"aitken\"\n";
+    let parsed = BearingStudy::load(Some(text), "study.toml", &[]).unwrap();
+    assert_eq!(
+        parsed.elastic_bush().unwrap().coupling.scheme,
+        RelaxationScheme::Aitken
+    );
+    for e in [
+        BearingStudy::load(None, "test", &set("newton")).unwrap_err(),
+        BearingStudy::load(
+            Some("preset = \"journal-bearing\"\n[bush]\nrelaxation_scheme = \"irons\"\n"),
+            "study.toml",
+            &[],
+        )
+        .unwrap_err(),
+    ] {
+        let m = e.to_string();
+        assert!(m.contains("bush.relaxation_scheme"), "{m}");
+        assert!(m.contains("aitken") && m.contains("fixed"), "{m}");
+    }
 }

@@ -37,7 +37,8 @@
 //! modulus_pa = 7.8e6            # E (nitrile, spec 11)
 //! poisson = 0.47                # nu, in (-1, 0.5)
 //! thickness_m = 0.01            # wall thickness t
-//! relaxation = 0.2              # omega of delta <- delta + omega (D p - delta)
+//! relaxation_scheme = "aitken"  # aitken (dynamic Aitken omega, started at relaxation) | fixed
+//! relaxation = 0.2              # omega of delta <- delta + omega (D p - delta); aitken: first step
 //! tolerance = 1e-4              # stop at |dp|/|p| below this
 //! max_iterations = 500          # relaxation steps per coupled solve
 //! [grid]
@@ -59,7 +60,7 @@ use super::film::FilmModel;
 use super::{AxialGroove, Cavitation, GridSpec, JournalBearing, SolverSettings};
 use crate::config::{lookup, parse_set_value, set_path, toml_error, FigureFormat, RawOutput};
 use crate::error::InputError;
-use crate::model::bearing::bush::{BushMaterial, CouplingSettings};
+use crate::model::bearing::bush::{BushMaterial, CouplingSettings, RelaxationScheme};
 use crate::model::bearing::mixed::{AsperityContact, ContactFactor, Roughness};
 use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use serde::{Deserialize, Serialize};
@@ -294,8 +295,35 @@ impl BushModelName {
     }
 }
 
+/// Relaxation scheme names of a study file (`bush.relaxation_scheme`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RelaxationSchemeName {
+    /// [`RelaxationScheme::Aitken`] (default, \[REC\]).
+    #[default]
+    Aitken,
+    /// [`RelaxationScheme::Fixed`] (spec §5.6).
+    Fixed,
+}
+
+impl RelaxationSchemeName {
+    /// The coupling's scheme.
+    pub fn scheme(self) -> RelaxationScheme {
+        match self {
+            RelaxationSchemeName::Aitken => RelaxationScheme::Aitken,
+            RelaxationSchemeName::Fixed => RelaxationScheme::Fixed,
+        }
+    }
+
+    /// The study-file name.
+    pub fn name(self) -> &'static str {
+        self.scheme().name()
+    }
+}
+
 /// `[bush]`: the elastic bush of spec §5.6 (defaults: rigid; the material of spec §11,
-/// nitrile E = 7.8 MPa, ν = 0.47, t = 10 mm; coupling ω = 0.2, tolerance 10⁻⁴).
+/// nitrile E = 7.8 MPa, ν = 0.47, t = 10 mm; coupling: Aitken relaxation started at ω = 0.2
+/// \[REC\], tolerance 10⁻⁴).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BushKeys {
@@ -307,7 +335,9 @@ pub struct BushKeys {
     pub poisson: f64,
     /// Wall thickness t \[m\].
     pub thickness_m: f64,
-    /// Relaxation ω of the deformation update, in (0, 1].
+    /// How ω is chosen: `aitken` (dynamic Aitken Δ², default \[REC\]) or `fixed` (spec §5.6).
+    pub relaxation_scheme: RelaxationSchemeName,
+    /// Relaxation ω of the deformation update, in (0, 1] (`aitken`: of the first step).
     pub relaxation: f64,
     /// Stop when ‖Δp‖/‖p‖ is below this, in (0, 0.1).
     pub tolerance: f64,
@@ -323,6 +353,10 @@ impl Default for BushKeys {
             modulus_pa: b.material.modulus_pa,
             poisson: b.material.poisson,
             thickness_m: b.material.thickness_m,
+            relaxation_scheme: match b.coupling.scheme {
+                RelaxationScheme::Aitken => RelaxationSchemeName::Aitken,
+                RelaxationScheme::Fixed => RelaxationSchemeName::Fixed,
+            },
             relaxation: b.coupling.relaxation,
             tolerance: b.coupling.tolerance,
             max_iterations: b.coupling.max_iterations,
@@ -680,6 +714,7 @@ impl BearingStudy {
                 thickness_m: k.thickness_m,
             },
             coupling: CouplingSettings {
+                scheme: k.relaxation_scheme.scheme(),
                 relaxation: k.relaxation,
                 tolerance: k.tolerance,
                 max_iterations: k.max_iterations,
