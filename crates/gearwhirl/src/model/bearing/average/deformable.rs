@@ -1,7 +1,8 @@
 //! Level 2 (spec seed000 §5.6 last bullet, §5.9): the Level-1 film on a quasi-static,
 //! massless elastic bush (docs/theory-film-levels.md §4).
 //!
-//! On a fixed grid of n midpoints Θ_k the film is H̃_k + Δ_k with Δ = δ/C and
+//! On a grid of n points Θ_k = φ + 2π(k + ½)/n that turns with the journal attitude φ (so the
+//! nodes keep their place relative to the film minimum) the film is H̃_k + Δ_k with Δ = δ/C and
 //! δ_k = Σ_l D_kl (p̄_l + p_c,l), D circulant, D_kl = `row`\[(l − k) mod n\] \[m/Pa\]. The
 //! z-mean film pressure of the short-bearing parabola is ⅔ of the mid-plane value:
 //!
@@ -16,22 +17,49 @@
 //! (the brief's "local film H̃ + δ/C"; ∂δ/∂Θ and ∂δ/∂t are neglected \[REC\], which makes
 //! the Winkler case a set of independent scalar equations).
 //!
-//! **Iteration** (per force evaluation, from Δ = 0): a relaxed Jacobi–Newton sweep
+//! **Iteration, Winkler bush** (D diagonal): n independent scalar equations
+//! F(Δ) = Δ − d₀P(H̃₀ + Δ) = 0, each by Newton's method inside a bracket (F(0) ≤ 0 < F(b)),
+//! which encloses a root whatever the sign of ∂P/∂H̃. Where the bracket closes without F → 0
+//! (F so steep that it is numerically a jump across 0) the point is *pinned*: its film is the
+//! bracket's, its pressure the consistent Δ/d₀; [`CouplingStatus::pinned`] counts them.
+//! `max_sweeps` caps the iterations per point; `relaxation` is not used.
+//!
+//! **Iteration, circulant bush** (per force evaluation, from Δ = 0): a relaxed Jacobi–Newton sweep
 //! Δ_k ← Δ_k + ω_r r_k/(1 − d₀ ∂P_k/∂H̃), r = D P(Δ) − Δ, with the exact derivative of the
-//! tabulated factors. For a Winkler bush (D diagonal) with ω_r = 1 this is Newton's method on
-//! each scalar equation. It stops when max|r| ≤ tol·max(max|DP|, 10⁻¹²) or after
+//! tabulated factors (the Newton scaling only where 1 − d₀ ∂P/∂H̃ ≥ 1). It stops when max|r| ≤ tol·max(max|DP|, 10⁻¹²) or after
 //! `max_sweeps` sweeps, and says which in [`CouplingStatus`].
+//!
+//! **Grid factors.** The fits jump at some films (Wu–Zheng A at H = 3, the Φ_s branch at
+//! H = 5, the clamps at H = 0.5). The Level-1 quadrature integrates across a jump (the force
+//! stays C¹), but a grid sum of point values jumps whenever a node's film crosses one, and
+//! with the sharp rigid peak of a high eccentricity that moved the force by several F_B in one
+//! step of 4·10⁻⁵ in ε (found by the continuity test). So the grid pressures take the factors
+//! from a table of the same exact functions *without* breakpoints: each jump or kink is
+//! bridged by the C¹ Hermite cubic of the table piece that holds it (relative width ≤ 1/64 in
+//! H̃) [REC]. The grid sums are then C¹ in the state; the Level-1 part F₁ keeps the exact fits.
 //!
 //! **Force.** F = F₁ + [S(Δ) − S(0)]: the fast Level-1 force F₁ of the rigid film plus the
 //! change of the grid's midpoint sum S caused by the deformation. Zero compliance gives
 //! F₁ exactly, and the midpoint rule's O(n⁻²) error applies to the deformation's effect only.
 //! Scratch lives in fixed stack arrays of [`MAX_GRID_POINTS`]: nothing is allocated.
 
-use super::fast::FastAverageShortFilm;
+use super::fast::{exact_factors, FastAverageShortFilm};
+use super::table::FactorTable;
 use super::MixedFilm;
 use crate::error::InputError;
 use crate::model::bearing::turbulence::Turbulence;
 use std::f64::consts::TAU;
+
+/// (cos φ, sin φ) of the journal's attitude (x, y) = ε(cos φ, sin φ); (1, 0) at the centre.
+#[inline]
+fn attitude(x: f64, y: f64) -> (f64, f64) {
+    let e = x.hypot(y);
+    if e > 0.0 {
+        (x / e, y / e)
+    } else {
+        (1.0, 0.0)
+    }
+}
 
 /// Largest Level-2 grid (the size of the stack scratch arrays).
 pub const MAX_GRID_POINTS: usize = 256;
@@ -92,6 +120,9 @@ pub struct CouplingStatus {
     pub residual: f64,
     /// Whether the tolerance was reached.
     pub converged: bool,
+    /// Grid points pinned where F(Δ) is numerically a jump across 0 (Winkler coupling only;
+    /// module docs, "Iteration").
+    pub pinned: usize,
 }
 
 /// A Level-2 evaluation.
@@ -109,6 +140,10 @@ pub struct DeformableForces {
 #[derive(Debug, Clone)]
 pub struct DeformableShortFilm {
     level1: FastAverageShortFilm,
+    /// The factors of the grid pressures: the Level-1 table without breakpoints, so each
+    /// jump or kink of the fits is bridged C¹ over one table piece (module docs, "Grid
+    /// factors").
+    grid_factors: FactorTable,
     cos: Vec<f64>,
     sin: Vec<f64>,
     /// Dimensionless compliance row d = D·μωL²/(4C³) (length n, or 1 for Winkler).
@@ -195,6 +230,10 @@ impl DeformableShortFilm {
             .unzip();
         Ok(DeformableShortFilm {
             level1: FastAverageShortFilm::new(turbulence, reynolds, mixed)?,
+            grid_factors: FactorTable::new(
+                |h| exact_factors(h, &turbulence, reynolds, mixed.as_ref()),
+                &[],
+            ),
             cos,
             sin,
             row,
@@ -218,10 +257,27 @@ impl DeformableShortFilm {
         &self.level1
     }
 
+    /// The direction (cos Θ_k, sin Θ_k) of grid node k, Θ_k = φ + 2π(k + ½)/n: the grid
+    /// turns with the journal's attitude φ (`rot` = (cos φ, sin φ)), so the nodes keep their
+    /// place relative to the film minimum, and the grid sums are smooth functions of the
+    /// state (a fixed grid aliases the sharp rigid pressure peak of a high eccentricity as it
+    /// passes the nodes).
+    #[inline(always)]
+    fn node(&self, k: usize, rot: (f64, f64)) -> (f64, f64) {
+        let (c, s) = (self.cos[k], self.sin[k]);
+        (rot.0 * c - rot.1 * s, rot.1 * c + rot.0 * s)
+    }
+
+    /// The grid angle Θ_k \[rad\] of node k of [`Self::profile`] at journal position (x, y).
+    pub fn node_angle(&self, k: usize, x: f64, y: f64) -> f64 {
+        let (c, s) = self.node(k, attitude(x, y));
+        s.atan2(c)
+    }
+
     /// P = 4Π + κ_c F_{5/2} (film part, contact part) and dP/dH̃ at grid point k, film H̃.
     #[inline(always)]
     fn pressure(&self, h: f64, g: f64, w: f64) -> (f64, f64, f64) {
-        let (f, d) = self.level1.factors_with_derivative(h);
+        let (f, d) = self.grid_factors.eval_with_derivative(h);
         let q = f[0] * g + f[1] * w;
         let ih3 = 1.0 / (h * h * h);
         let (film, dfilm) = if q > 0.0 {
@@ -286,12 +342,13 @@ impl DeformableShortFilm {
             return self.solve_winkler(x, y, xd, yd, delta, film, contact, rigid);
         }
         let n = self.points();
+        let rot = attitude(x, y);
         let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
         let mut h0 = [0.0; MAX_GRID_POINTS];
         let mut g = [0.0; MAX_GRID_POINTS];
         let mut w = [0.0; MAX_GRID_POINTS];
         for k in 0..n {
-            let (c, s) = (self.cos[k], self.sin[k]);
+            let (c, s) = self.node(k, rot);
             h0[k] = 1.0 - x * c - y * s;
             g[k] = 0.5 * (by * c - bx * s);
             w[k] = 0.5 * (y * c - x * s);
@@ -304,6 +361,7 @@ impl DeformableShortFilm {
             sweeps: 0,
             residual: f64::INFINITY,
             converged: false,
+            pinned: 0,
         };
         loop {
             for k in 0..n {
@@ -371,11 +429,9 @@ impl DeformableShortFilm {
     /// contact factor can make F′ < 0, where an unbracketed Newton or fixed-point step would
     /// run away). Iterations per point ≤ `max_sweeps`; `sweeps` reports the largest count.
     /// Stops a point when |F| ≤ 0.1·tol·d₀P (its own target; a small Newton correction is no
-    /// test where P is steep), or when the bracket has closed to 10⁻³·tol·b without F → 0: the factor fits jump at some films (the Wu–Zheng contact factor at
-    /// H = 3, the flow factors' clamp at H = 0.5), so P(H̃) and F(Δ) jump, and where F jumps
-    /// across 0 there is no root; Δ is then the film of the jump (continuous in the state)
-    /// and P the consistent Δ/d₀ (between the one-sided values, continuous as the point
-    /// enters or leaves the jump; such points satisfy Δ = d₀P exactly). `relaxation` is not used here.
+    /// test where P is steep), or pins it when the bracket has closed to 10⁻³·tol·b without
+    /// F → 0 (Δ is then known to that width; P is taken as the consistent Δ/d₀, so Δ = d₀P
+    /// holds exactly). `relaxation` is not used here.
     #[allow(clippy::too_many_arguments)]
     fn solve_winkler(
         &self,
@@ -389,6 +445,7 @@ impl DeformableShortFilm {
         rigid: &mut [[f64; 2]; MAX_GRID_POINTS],
     ) -> CouplingStatus {
         let n = self.points();
+        let rot = attitude(x, y);
         let (bx, by) = (x - 2.0 * yd, y + 2.0 * xd);
         let d0 = self.row[0];
         let cap = self.settings.max_sweeps;
@@ -396,10 +453,11 @@ impl DeformableShortFilm {
             sweeps: 0,
             residual: 0.0,
             converged: true,
+            pinned: 0,
         };
         let (mut rmax, mut tmax) = (0.0f64, 0.0f64);
         for k in 0..n {
-            let (c, s) = (self.cos[k], self.sin[k]);
+            let (c, s) = self.node(k, rot);
             let h0 = 1.0 - x * c - y * s;
             let g = 0.5 * (by * c - bx * s);
             let w = 0.5 * (y * c - x * s);
@@ -427,30 +485,7 @@ impl DeformableShortFilm {
                 let width_tol = 1e-3 * self.settings.tolerance * b;
                 let bracketed = fb > 0.0;
                 let mut done = false;
-                // The factor breakpoints inside the bracket: the root is either a jump of F
-                // across 0 (done) or on one side, which becomes the bracket, so Newton below
-                // never meets a jump.
                 let mut z = 0.0;
-                for &hb in self.level1.breakpoints() {
-                    let zb = hb - h0;
-                    if !(bracketed && zb > a && zb < b) || done {
-                        continue;
-                    }
-                    let (lo, hi) = (hb * (1.0 - 1e-12) - h0, hb * (1.0 + 1e-12) - h0);
-                    let pl = self.pressure(h0 + lo, g, w);
-                    let ph = self.pressure(h0 + hi, g, w);
-                    iterations += 2;
-                    if lo - d0 * (pl.0 + pl.1) > 0.0 {
-                        b = lo.max(a);
-                    } else if hi - d0 * (ph.0 + ph.1) <= 0.0 {
-                        a = hi.min(b);
-                    } else {
-                        z = zb;
-                        last = self.pressure(h0 + z, g, w);
-                        done = true;
-                        on_jump = true;
-                    }
-                }
                 // Newton from the F ≤ 0 end (P ~ H̃⁻³ is convex, so F is concave and
                 // increasing on the physical branch, and Newton from below approaches the
                 // root monotonically).
@@ -483,15 +518,14 @@ impl DeformableShortFilm {
                     // alone can be tiny where P is steep while F is not).
                     done = f.abs() <= ftol * (d0 * (last.0 + last.1)).max(1e-12);
                     if !done && b - a < width_tol {
-                        // The bracket closed without F → 0: F jumps across zero here.
+                        // The bracket closed without F → 0: F is numerically a jump here.
                         done = true;
                         on_jump = true;
                     }
                 }
                 ok = done;
                 if on_jump {
-                    // On a jump of P the consistent pressure is Δ/d₀ (between the one-sided
-                    // values): it makes P continuous as a point enters or leaves the jump.
+                    // The consistent pressure Δ/d₀ (between the values at the bracket's ends).
                     (z, z / d0 - last.1, last.1)
                 } else {
                     (z, last.0, last.1)
@@ -505,6 +539,7 @@ impl DeformableShortFilm {
             tmax = tmax.max(target.abs());
             status.sweeps = status.sweeps.max(iterations);
             status.converged &= ok;
+            status.pinned += usize::from(on_jump);
         }
         status.residual = rmax / tmax.max(1e-12);
         status.converged &= status.residual <= self.settings.tolerance;
@@ -534,8 +569,9 @@ impl DeformableShortFilm {
         let mut df = [0.0; 2];
         let mut dc = [0.0; 2];
         if delta[..n].iter().any(|&d| d != 0.0) {
+            let rot = attitude(x, y);
             for k in 0..n {
-                let (c, s) = (self.cos[k], self.sin[k]);
+                let (c, s) = self.node(k, rot);
                 let (ef, ec) = (film[k] - rigid[k][0], contact[k] - rigid[k][1]);
                 df[0] -= ef * c;
                 df[1] -= ef * s;
@@ -652,7 +688,8 @@ mod tests {
             let dmax = delta.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
             assert!(dmax > 0.05, "the test needs a visible deformation: {dmax}");
             for k in 0..144 {
-                let th = TAU * (k as f64 + 0.5) / 144.0;
+                let th = y.atan2(x) + TAU * (k as f64 + 0.5) / 144.0;
+                assert!((f.node_angle(k, x, y) - th).sin().abs() < 1e-12);
                 let (s, c) = th.sin_cos();
                 let (h0, g, w) = (
                     1.0 - x * c - y * s,
@@ -715,6 +752,46 @@ mod tests {
         let rigid = dense.level1().force_unit_spin(x, y, 0.0, 0.0);
         let (a, b) = (r.film[0] + r.contact[0], r.film[1] + r.contact[1]);
         assert!(a.hypot(b) < rigid[0].hypot(rigid[1]));
+    }
+
+    /// Oracle: Lipschitz continuity, by refinement. The factor fits jump (Wu–Zheng A at
+    /// H = 3, the Φ_s branch at H = 5; σ/C = 0.03 here), and a grid sum of point pressures with
+    /// those jumps moved the force by several F_B in one step of 4·10⁻⁵ in ε. Along a path
+    /// (ε from 0.80 to 0.96, attitude 0 to 0.3 rad, a slow whirl on top, soft Winkler bush
+    /// 1e-10 m/Pa) every evaluation converges, and the largest change of the force between
+    /// neighbouring states falls at least 2.5× when the path is sampled 4× finer (a jump would
+    /// keep it; a Lipschitz force divides it by 4).
+    #[test]
+    fn winkler_force_is_continuous_along_a_path() {
+        let f = film(
+            BushCompliance::Winkler(1.0e-10),
+            CouplingSettings {
+                max_sweeps: 60,
+                tolerance: 1e-6,
+                ..CouplingSettings::default()
+            },
+        );
+        let worst_step = |n: usize| {
+            let mut last: Option<[f64; 2]> = None;
+            let mut worst = 0.0f64;
+            for i in 0..n {
+                let u = i as f64 / (n - 1) as f64;
+                let e = 0.80 + 0.16 * u;
+                let a = 0.3 * u;
+                let (x, y) = (e * a.cos(), e * a.sin());
+                let r = f.evaluate(x, y, -0.02 * y, 0.02 * x);
+                assert!(r.status.converged, "at {u}: {:?}", r.status);
+                let v = [r.film[0] + r.contact[0], r.film[1] + r.contact[1]];
+                if let Some(l) = last {
+                    worst = worst.max((v[0] - l[0]).hypot(v[1] - l[1]));
+                }
+                last = Some(v);
+            }
+            worst
+        };
+        let (coarse, fine) = (worst_step(1000), worst_step(4000));
+        eprintln!("worst step: {coarse:e} (1000 states), {fine:e} (4000 states)");
+        assert!(fine < coarse / 2.5, "{fine:e} vs {coarse:e}");
     }
 
     /// A single sweep on a soft bush cannot reach 1e-8: the status says so (not converged,

@@ -475,15 +475,6 @@ impl FastAverageShortFilm {
         self.irregular.load(Ordering::Relaxed)
     }
 
-    /// The films H̃ where a tabulated factor has a kink or a jump (sorted; empty for a
-    /// smooth laminar film).
-    pub(crate) fn breakpoints(&self) -> &[f64] {
-        match &self.table {
-            Some(t) => t.breakpoints(),
-            None => &[],
-        }
-    }
-
     /// The tabulated factors (A, φ_s′, T/φ_z, κ_c F_{5/2}) at film H̃ and their derivatives
     /// d/dH̃ (for the Level-2 coupling).
     #[inline(always)]
@@ -1118,6 +1109,56 @@ mod tests {
         assert!(e < REFERENCE_REL_TOL, "{r:?} vs {want:?}: {e}");
         let smooth = FastAverageShortFilm::new(laminar(), 0.0, None).unwrap();
         assert_eq!(smooth.force_unit_spin(x, y, xd, yd), [0.0, 0.0]);
+    }
+
+    /// Oracle: the whole-circle scan ([`FastAverageShortFilm::rough_arcs`], 32 samples),
+    /// which does not rely on the |b/a| bound. For the three rough settings at 3 000 random
+    /// states each (ε ≤ 0.95, |x′|, |y′| ≤ 1, and half of them at rest), wherever the windowed
+    /// bracketing answers it finds the same number of arcs with the same ends in u (each refines its zeros to within [`ROOT_STEP_TOL`], so they may differ by twice
+    /// that); and it answers for most states (else
+    /// the test would be vacuous: at least half of them here).
+    #[test]
+    fn windowed_bracketing_finds_the_scans_arcs() {
+        let mut rng = SplitMix64::new(0xFA57_0005);
+        for (name, t, re, m) in settings().into_iter().filter(|s| s.3.is_some()) {
+            let f = FastAverageShortFilm::new(t, re, m).unwrap();
+            let mut answered = 0;
+            let total = 3000;
+            for i in 0..total {
+                let mut s = state(&mut rng);
+                if i % 2 == 0 {
+                    s[2] *= 0.05;
+                    s[3] *= 0.05;
+                }
+                let ctx = Ctx {
+                    geo: Geometry::new(s[0], s[1]),
+                    bx: s[0] - 2.0 * s[3],
+                    by: s[1] + 2.0 * s[2],
+                    x: s[0],
+                    y: s[1],
+                };
+                let (mut ws, mut we) = ([0.0; ROOT_SAMPLES], [0.0; ROOT_SAMPLES]);
+                let (mut ss, mut se) = ([0.0; ROOT_SAMPLES], [0.0; ROOT_SAMPLES]);
+                let ns = f.rough_arcs(&ctx, &mut ss, &mut se);
+                if let Some(nw) = f.window_arcs(&ctx, &mut ws, &mut we) {
+                    answered += 1;
+                    assert_eq!(nw, ns, "{name} at {s:?}");
+                    for k in 0..nw {
+                        assert!(
+                            (ws[k] - ss[k]).abs() < 2.0 * ROOT_STEP_TOL
+                                && (we[k] - se[k]).abs() < 2.0 * ROOT_STEP_TOL,
+                            "{name} at {s:?}: ({}, {}) vs ({}, {})",
+                            ws[k],
+                            we[k],
+                            ss[k],
+                            se[k]
+                        );
+                    }
+                }
+            }
+            eprintln!("{name}: windows answered {answered} of {total}");
+            assert!(2 * answered >= total, "{name}: only {answered} of {total}");
+        }
     }
 
     /// Bad input names its field: a negative Reynolds number, a hand-built rough film with a
