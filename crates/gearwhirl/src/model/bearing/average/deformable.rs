@@ -501,7 +501,7 @@ impl DeformableShortFilm {
                 };
                 while bracketed && !done && iterations < cap {
                     let mut zn = z - f / df;
-                    if !(zn > a && zn < b) || !df.is_finite() || df <= 0.0 {
+                    if zn <= a || zn >= b || zn.is_nan() || !df.is_finite() || df <= 0.0 {
                         zn = 0.5 * (a + b);
                     }
                     z = zn;

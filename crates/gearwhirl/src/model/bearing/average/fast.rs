@@ -78,7 +78,7 @@ const BOUND_BITS: u32 = 3;
 
 /// Window half-width sin a₀ above which the windowed bracketing gives way to the
 /// [`ROOT_SAMPLES`] scan of the whole circle (the windows would cover most of it).
-const MAX_WINDOW_SINE: f64 = 0.7;
+pub const MAX_WINDOW_SINE: f64 = 0.7;
 
 /// Safety factor on the sampled maximum of |b/a| (the table is sampled 32 times per piece;
 /// a cubic's maximum between samples exceeds the sampled one by far less than 1 %).
@@ -107,7 +107,7 @@ impl ShearBound {
         let mut bin_max = vec![0.0f64; nbins];
         let mut record = |h: f64| -> bool {
             let f = table.eval(h);
-            if !(f[0] > 0.0) {
+            if f[0].is_nan() || f[0] <= 0.0 {
                 return false;
             }
             let j = ((h.to_bits() >> shift) - bits_base) as usize;
@@ -771,12 +771,12 @@ impl FastAverageShortFilm {
         let bound = self.shear_bound.as_ref()?;
         let geo = &ctx.geo;
         let hmin = 1.0 - geo.eps;
-        if !(hmin >= TABLE_MIN_FILM) {
+        if hmin.is_nan() || hmin < TABLE_MIN_FILM {
             return None;
         }
         let rho = ctx.bx.hypot(ctx.by);
         let s0 = bound.at(hmin) * geo.eps / rho;
-        if !(s0 < MAX_WINDOW_SINE) {
+        if s0.is_nan() || s0 >= MAX_WINDOW_SINE {
             return None;
         }
         let c0 = ((1.0 - s0) * (1.0 + s0)).sqrt();
