@@ -1207,3 +1207,297 @@ fn water_temperature_key_sets_the_viscosity() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("parameters.water_temperature_c"));
     assert!(!out.exists());
 }
+
+/// A bundled example study file.
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+/// One invocation of every command that takes `--out`, with the study it needs (defaults
+/// that would compute for seconds to minutes if the `--out` check came after the work).
+fn every_out_command() -> Vec<Vec<String>> {
+    let cmds: [&[&str]; 11] = [
+        &["simulate"],
+        &[
+            "bifurcation",
+            "--param",
+            "s",
+            "--from",
+            "1",
+            "--to",
+            "2",
+            "--steps",
+            "2",
+        ],
+        &["run", &example("quick-speed-sweep.toml")],
+        &["map", &example("seed000-map-s-xi.toml")],
+        &["lyapunov"],
+        &["dimension"],
+        &["embed"],
+        &["equilibrium"],
+        &["stability"],
+        &["bearing"],
+        &[
+            "response",
+            "--param",
+            "pinion_speed_rpm",
+            "--from",
+            "8000",
+            "--to",
+            "9000",
+            "--steps",
+            "2",
+        ],
+    ];
+    cmds.iter()
+        .map(|c| c.iter().map(|s| s.to_string()).collect())
+        .collect()
+}
+
+/// `--out` naming an existing regular file is refused by every command at once (exit 2, the
+/// message names `--out` and the path), and the file is left as it was. Before this check,
+/// `simulate --out FILE` ran all its revolutions and then failed with exit 1.
+#[test]
+fn out_that_is_a_file_is_refused_by_every_command_before_computing() {
+    let dir = tmp("out-file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("results.txt");
+    std::fs::write(&file, "keep me").unwrap();
+    for cmd in every_out_command() {
+        let mut a: Vec<&str> = cmd.iter().map(String::as_str).collect();
+        a.extend(["--out", file.to_str().unwrap()]);
+        let o = run(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {err}");
+        assert!(
+            err.contains("--out") && err.contains(file.to_str().unwrap()),
+            "{cmd:?}: {err}"
+        );
+        assert!(err.contains("existing file"), "{cmd:?}: {err}");
+        assert!(o.stdout.is_empty(), "{cmd:?}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
+    }
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(left.len(), 1, "nothing but the file in {}", dir.display());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--out` below a regular file (a path component that is a file, so the folder cannot be
+/// created) is refused before any work: exit 2, `--out` and the path named, nothing created.
+#[test]
+fn out_below_a_file_is_refused_and_nothing_is_created() {
+    let dir = tmp("out-below-file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("plain");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("sub").join("deeper");
+    for cmd in [
+        vec!["simulate"],
+        vec!["equilibrium"],
+        vec!["run", "EXAMPLE"],
+    ] {
+        let ex = example("quick-speed-sweep.toml");
+        let mut a: Vec<&str> = cmd
+            .iter()
+            .map(|s| if *s == "EXAMPLE" { ex.as_str() } else { s })
+            .collect();
+        a.extend(["--out", out.to_str().unwrap()]);
+        let o = run(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {err}");
+        assert!(
+            err.contains("--out") && err.contains(out.to_str().unwrap()),
+            "{cmd:?}: {err}"
+        );
+        assert!(err.contains("cannot create"), "{cmd:?}: {err}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The writability probe leaves no trace: an existing results folder is reused by a second
+/// run (its files replaced, nothing else added), a new nested folder works, and a refused
+/// input after a passing `--out` check leaves no folder behind.
+#[test]
+fn out_probe_keeps_existing_folders_working_and_leaves_no_trace() {
+    let out = tmp("out-rerun").join("nested").join("results");
+    let mut a = vec!["simulate", "--out", out.to_str().unwrap()];
+    a.extend_from_slice(&FAST);
+    let o = run(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let first = names(&out);
+    assert!(first.iter().any(|n| n == "manifest.json"), "{first:?}");
+    let o = run(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        names(&out),
+        first,
+        "a re-run writes the same files, no probe left"
+    );
+    assert!(!first.iter().any(|n| n.contains("probe")), "{first:?}");
+    // Bad input after the --out check: the probe's folders are removed again.
+    let fresh = tmp("out-fresh").join("a").join("b");
+    let o = run(&[
+        "simulate",
+        "--set",
+        "model.speed_ratio=-1",
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!fresh.parent().unwrap().parent().unwrap().exists());
+    std::fs::remove_dir_all(out.parent().unwrap().parent().unwrap()).unwrap();
+}
+
+/// Physically absurd values are refused before any output: exit 2, the message names the
+/// field and its allowed range, no output folder appears (seed 000, sweeps and seed 001).
+#[test]
+fn absurd_values_name_field_and_range_before_output() {
+    let cases: [(&[&str], &str, &str); 9] = [
+        (
+            &["simulate", "--set", "model.speed_ratio=1e308"],
+            "`model.speed_ratio` = 1e308",
+            "(0, 100]",
+        ),
+        (
+            &["simulate", "--set", "parameters.radial_clearance_m=0.5"],
+            "parameters.radial_clearance_m",
+            "(0, 0.1)",
+        ),
+        (
+            &["simulate", "--set", "parameters.rotor_mass_kg=1e9"],
+            "parameters.rotor_mass_kg",
+            "(0, 1e6]",
+        ),
+        (
+            &["simulate", "--set", "parameters.mesh_damping_ratio=50"],
+            "parameters.mesh_damping_ratio",
+            "[0, 10]",
+        ),
+        (
+            &[
+                "simulate",
+                "--set",
+                "integration.recorded_revolutions=4000000000",
+            ],
+            "integration.recorded_revolutions",
+            "[1, 1000000]",
+        ),
+        (
+            &[
+                "simulate",
+                "--set",
+                "integration.recorded_revolutions=100000",
+            ],
+            "integration.recorded_revolutions",
+            "recorded steps, at most 10000000",
+        ),
+        (
+            &[
+                "bifurcation",
+                "--param",
+                "xi_r",
+                "--from",
+                "0.1",
+                "--to",
+                "20",
+                "--steps",
+                "3",
+            ],
+            "xi_r (damping ratio)",
+            "[0, 10]",
+        ),
+        (
+            &["equilibrium", "--set", "operating.pinion_speed_rpm=1e9"],
+            "operating.pinion_speed_rpm",
+            "(0, 1e6]",
+        ),
+        (
+            &["stability", "--set", "newmark.duration_s=1e6"],
+            "newmark.duration_s",
+            "(0, 100]",
+        ),
+    ];
+    for (args, field, range) in cases {
+        let out = tmp("absurd");
+        let mut a = args.to_vec();
+        a.extend(["--out", out.to_str().unwrap()]);
+        let o = run(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(field) && err.contains(range),
+            "{args:?}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{args:?}");
+        assert!(!out.exists(), "no output folder for {args:?}");
+    }
+}
+
+/// A `--data` CSV with a ragged row, a non-numeric cell or a NaN is refused (exit 2) with the
+/// 1-based line (and the field counts, or the column), and nothing is written to `--out`.
+#[test]
+fn data_csv_errors_name_the_line_and_write_nothing() {
+    let dir = tmp("ragged");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("series.csv");
+    for (text, needles) in [
+        (
+            "t,x\n0,1\n1,2\n2,3,4\n",
+            &["line 4 has 3 fields", "header (line 1) has 2"][..],
+        ),
+        (
+            "t,x\n0,1\n1,oops\n",
+            &["line 3, column `x`", "not a number"][..],
+        ),
+        (
+            "t,x\n0,1\n1,NaN\n",
+            &["line 3, column `x`", "not finite"][..],
+        ),
+        ("t,x\n", &["empty"][..]),
+    ] {
+        std::fs::write(&csv, text).unwrap();
+        let out = dir.join("out");
+        for cmd in ["embed", "dimension", "lyapunov"] {
+            let o = run(&[
+                cmd,
+                "--data",
+                csv.to_str().unwrap(),
+                "--column",
+                "x",
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{cmd} {text:?}: {err}");
+            for n in needles {
+                assert!(err.contains(n), "{cmd} {text:?}: {err}");
+            }
+            assert!(!out.exists(), "{cmd} {text:?}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

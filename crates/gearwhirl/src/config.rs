@@ -25,8 +25,11 @@ use crate::analysis::bifurcation::Continuation;
 use crate::analysis::equilibrium::{static_equilibrium, NewtonSettings};
 use crate::analysis::lyapunov::{BenettinSettings, EarlyStop};
 use crate::analysis::response::ResponseSettings;
-use crate::error::{require_finite, require_positive, InputError};
+use crate::error::{
+    require_count_in, require_finite, require_in_closed, require_positive_at_most, InputError,
+};
 use crate::integrate::rk4::Rk4Mode;
+use crate::limits::*;
 use crate::model::bearing::finite_film::FiniteFilmSettings;
 use crate::model::bearing::turbulence::{Turbulence, TurbulenceModel};
 use crate::model::bearing::FilmLaw;
@@ -957,6 +960,12 @@ impl RawStudy {
         match param {
             SweepParameter::SpeedRatio => r.model.speed_ratio = value,
             SweepParameter::DampingRatio(body) => {
+                require_in_closed(
+                    format_args!("xi_{body} (damping ratio)"),
+                    value,
+                    0.0,
+                    MAX_DAMPING_RATIO,
+                )?;
                 let which = match r.model.natural_frequency {
                     NaturalFrequencyName::Shaft => NaturalFrequency::Shaft,
                     NaturalFrequencyName::Suspension => NaturalFrequency::Suspension,
@@ -994,7 +1003,7 @@ impl RawStudy {
         }
         self.parameters.validate("parameters.")?;
         let m = &self.model;
-        require_positive("model.speed_ratio", m.speed_ratio)?;
+        require_positive_at_most("model.speed_ratio", m.speed_ratio, MAX_SPEED_RATIO)?;
         require_finite("model.pressure_angle_deg", m.pressure_angle_deg)?;
         let options = Options {
             film_law: match m.film_law {
@@ -1059,7 +1068,18 @@ impl RawStudy {
                     )),
                 });
             }
-            require_finite(&format!("initial.{name}"), v)?;
+            // A start beyond the divergence guard would stop at once.
+            let bound = self.integration.divergence_bound;
+            if !(v.is_finite() && v.abs() <= bound) {
+                return Err(InputError::range(
+                    format!("initial.{name}"),
+                    crate::error::compact_number(v),
+                    format!(
+                        "finite and within ±integration.divergence_bound = {}",
+                        crate::error::compact_number(bound)
+                    ),
+                ));
+            }
             initial.push((name.clone(), v));
         }
 
@@ -1071,11 +1091,45 @@ impl RawStudy {
                 Ok(())
             }
         };
-        positive_int("integration.steps_per_revolution", it.steps_per_revolution)?;
-        positive_int("integration.recorded_revolutions", it.recorded_revolutions)?;
-        positive_int("integration.max_substeps", it.max_substeps)?;
-        require_positive("integration.tolerance", it.tolerance)?;
-        require_positive("integration.divergence_bound", it.divergence_bound)?;
+        // Counts are bounded so that time and memory stay bounded ([`crate::limits`]).
+        require_count_in(
+            "integration.steps_per_revolution",
+            it.steps_per_revolution,
+            1,
+            MAX_STEPS_PER_REVOLUTION,
+        )?;
+        require_count_in(
+            "integration.transient_revolutions",
+            it.transient_revolutions,
+            0,
+            MAX_REVOLUTIONS,
+        )?;
+        require_count_in(
+            "integration.recorded_revolutions",
+            it.recorded_revolutions,
+            1,
+            MAX_REVOLUTIONS,
+        )?;
+        let recorded_steps =
+            u64::from(it.steps_per_revolution) * u64::from(it.recorded_revolutions);
+        if recorded_steps > MAX_RECORDED_STEPS {
+            return Err(InputError::range(
+                "integration.recorded_revolutions",
+                it.recorded_revolutions,
+                format!(
+                    "[1, {}]: integration.steps_per_revolution × recorded_revolutions = \
+                     {recorded_steps} recorded steps, at most {MAX_RECORDED_STEPS}",
+                    MAX_RECORDED_STEPS / u64::from(it.steps_per_revolution)
+                ),
+            ));
+        }
+        require_count_in("integration.max_substeps", it.max_substeps, 1, MAX_SUBSTEPS)?;
+        require_positive_at_most("integration.tolerance", it.tolerance, 1.0)?;
+        require_positive_at_most(
+            "integration.divergence_bound",
+            it.divergence_bound,
+            MAX_DIVERGENCE_BOUND,
+        )?;
         let mode = match it.method {
             MethodName::Rk4Plain => Rk4Mode::Plain {
                 probe_interval: it.probe_interval,
@@ -1085,7 +1139,18 @@ impl RawStudy {
                 max_substeps: it.max_substeps,
             },
         };
-        positive_int("integration.lyapunov_revolutions", it.lyapunov_revolutions)?;
+        require_count_in(
+            "integration.lyapunov_transient_revolutions",
+            it.lyapunov_transient_revolutions,
+            0,
+            MAX_REVOLUTIONS,
+        )?;
+        require_count_in(
+            "integration.lyapunov_revolutions",
+            it.lyapunov_revolutions,
+            1,
+            MAX_REVOLUTIONS,
+        )?;
         positive_int(
             "integration.lyapunov_min_revolutions",
             it.lyapunov_min_revolutions,
@@ -1238,9 +1303,7 @@ impl RawStudy {
                         ));
                     }
                     signal_indices(&at("plot"), plot)?;
-                    if *points == 0 {
-                        return Err(InputError::range(at("points"), points, ">= 1"));
-                    }
+                    require_count_in(&at("points"), *points, 1, MAX_RECORDED_STEPS as usize)?;
                     let dopri = crate::integrate::dopri::DopriConfig {
                         rtol: *rtol,
                         atol: *atol,
@@ -1275,6 +1338,16 @@ impl RawStudy {
                     let py = SweepParameter::parse(y)?;
                     let vx = sweep_values(&at("x_"), *x_from, *x_to, *x_steps)?;
                     let vy = sweep_values(&at("y_"), *y_from, *y_to, *y_steps)?;
+                    if x_steps * y_steps > MAX_MAP_CELLS {
+                        return Err(InputError::range(
+                            at("y_steps"),
+                            y_steps,
+                            format!(
+                                "[1, {}]: x_steps × y_steps at most {MAX_MAP_CELLS} cells",
+                                MAX_MAP_CELLS / x_steps
+                            ),
+                        ));
+                    }
                     Analysis::Map {
                         name: name
                             .clone()
@@ -1377,6 +1450,7 @@ pub fn sweep_values(at: &str, from: f64, to: f64, steps: usize) -> Result<Vec<f6
     if steps == 0 {
         return Err(InputError::range(format!("{at}steps"), steps, ">= 1"));
     }
+    require_count_in(format!("{at}steps").as_str(), steps, 1, MAX_SWEEP_STEPS)?;
     if steps > 1 && to <= from {
         return Err(InputError::range(
             format!("{at}to"),
@@ -1542,6 +1616,58 @@ mod tests {
         assert!(e.contains("parameters.rotor_mass_kg"), "{e}");
         let e = err_of("preset = \"pump\"");
         assert!(e.contains("unknown preset"), "{e}");
+    }
+
+    /// Every bundled example in `examples/` still loads under the plausibility bounds of
+    /// [`crate::limits`]: the seed-000 studies with every sweep, orbit, diagnostics and map
+    /// value they list (as `gearwhirl run` checks them before any work), the seed-001 studies
+    /// through their loader. (The journal-bearing and reference examples are validated by
+    /// code these bounds do not touch.)
+    #[test]
+    fn bundled_examples_validate_within_the_bounds() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+        let mut checked = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+                continue;
+            }
+            let name = path.display().to_string();
+            let text = std::fs::read_to_string(&path).unwrap();
+            match crate::family::preset_of_toml(&text).as_deref() {
+                None | Some("water-gear-rotor") => {
+                    let study = Study::from_toml(&text, &name, &[])
+                        .unwrap_or_else(|e| panic!("{name}: {e}"));
+                    for a in &study.analyses {
+                        let lists: Vec<(&SweepParameter, &Vec<f64>)> = match a {
+                            Analysis::Bifurcation { param, values, .. }
+                            | Analysis::Orbits { param, values, .. }
+                            | Analysis::Diagnostics {
+                                at: Some((param, values)),
+                                ..
+                            } => vec![(param, values)],
+                            Analysis::Map { x, y, .. } => vec![(&x.0, &x.1), (&y.0, &y.1)],
+                            _ => vec![],
+                        };
+                        for (param, values) in lists {
+                            for &v in values {
+                                study
+                                    .at(param, v)
+                                    .unwrap_or_else(|e| panic!("{name}: {param:?} = {v}: {e}"));
+                            }
+                        }
+                    }
+                    checked += 1;
+                }
+                Some("backlash-gear-pair") => {
+                    crate::gear_pair::study::GearPairStudy::load(Some(&text), &name, &[])
+                        .unwrap_or_else(|e| panic!("{name}: {e}"));
+                    checked += 1;
+                }
+                Some(_) => {}
+            }
+        }
+        assert!(checked >= 12, "{checked} examples checked");
     }
 
     /// `--set` overrides existing keys and rejects unknown ones.

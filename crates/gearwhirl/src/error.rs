@@ -241,12 +241,115 @@ pub fn require_in_half_open(
     }
 }
 
+/// A number as a person reads it in a range message: plain for moderate magnitudes, in
+/// exponent form (`1e308`, `2.5e14`) for very large or very small ones (`1e308` printed
+/// plainly has 309 digits).
+pub fn compact_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Checks `lo <= value <= hi` (allowed: `[{lo}, {hi}]`, numbers in [`compact_number`] form;
+/// NaN and infinities fail for finite bounds).
+pub fn require_in_closed(
+    field: impl FieldName,
+    value: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<(), InputError> {
+    if value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(InputError::range(
+            field.field_name(),
+            compact_number(value),
+            format!("[{}, {}]", compact_number(lo), compact_number(hi)),
+        ))
+    }
+}
+
+/// Checks `0 < value <= hi` (allowed: `(0, {hi}]`, numbers in [`compact_number`] form; NaN and
+/// infinities fail): a positive physical quantity with an upper bound beyond which the input is
+/// absurd.
+pub fn require_positive_at_most(
+    field: impl FieldName,
+    value: f64,
+    hi: f64,
+) -> Result<(), InputError> {
+    if value > 0.0 && value <= hi {
+        Ok(())
+    } else {
+        Err(InputError::range(
+            field.field_name(),
+            compact_number(value),
+            format!("(0, {}]", compact_number(hi)),
+        ))
+    }
+}
+
+/// Checks that a count (an integer setting) lies in `[lo, hi]` (allowed: `[{lo}, {hi}]`).
+pub fn require_count_in<T>(field: impl FieldName, value: T, lo: T, hi: T) -> Result<(), InputError>
+where
+    T: PartialOrd + Display,
+{
+    if value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(InputError::range(
+            field.field_name(),
+            value,
+            format!("[{lo}, {hi}]"),
+        ))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn message(r: Result<(), InputError>) -> String {
         r.unwrap_err().to_string()
+    }
+
+    /// The bounded checks: both ends inclusive (or 0 excluded), NaN and infinities refused,
+    /// and very large or small numbers written in exponent form (`1e308`, not 309 digits).
+    #[test]
+    fn bounded_checks_name_range_in_compact_form() {
+        assert_eq!(
+            message(require_positive_at_most("model.speed_ratio", 1e308, 100.0)),
+            "`model.speed_ratio` = 1e308 is out of range: allowed (0, 100]"
+        );
+        assert!(require_positive_at_most("s", 100.0, 100.0).is_ok());
+        assert!(require_positive_at_most("s", 0.0, 100.0).is_err());
+        assert!(require_positive_at_most("s", f64::NAN, 100.0).is_err());
+        assert_eq!(
+            message(require_in_closed(
+                "parameters.rotor_damping_ns_per_m",
+                -2.0,
+                0.0,
+                1e9
+            )),
+            "`parameters.rotor_damping_ns_per_m` = -2 is out of range: allowed [0, 1e9]"
+        );
+        assert!(require_in_closed("x", 0.0, 0.0, 1.0).is_ok());
+        assert!(require_in_closed("x", 1.0, 0.0, 1.0).is_ok());
+        assert!(require_in_closed("x", f64::INFINITY, 0.0, 1e9).is_err());
+        assert_eq!(
+            message(require_count_in(
+                "integration.max_substeps",
+                0u32,
+                1,
+                1 << 20
+            )),
+            "`integration.max_substeps` = 0 is out of range: allowed [1, 1048576]"
+        );
+        assert_eq!(compact_number(2.5e14), "2.5e14");
+        assert_eq!(compact_number(-0.0001), "-0.0001");
+        assert_eq!(compact_number(0.5), "0.5");
+        assert_eq!(compact_number(f64::NAN), "NaN");
     }
 
     /// Oracle: the messages the hand-written checks produced before these helpers (the CLI

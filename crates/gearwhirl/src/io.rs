@@ -124,7 +124,9 @@ pub fn write_npy(path: &Path, rows: usize, cols: usize, data: &[f64]) -> std::io
 /// or 2-D little-endian `f8`/`f4` array in C order (2-D: the column by 0-based index).
 ///
 /// Errors (never a panic, never a NaN result): unreadable or malformed file, a missing column,
-/// a row without that column, a non-numeric or non-finite value (with its row), an empty series.
+/// a CSV row with a different number of fields than the header (with its 1-based line and both
+/// counts), a non-numeric or non-finite value (CSV: with its line and column; NPY: with its
+/// sample index), an empty series.
 pub fn read_series(
     path: &Path,
     column: Option<&str>,
@@ -152,12 +154,18 @@ pub fn read_series(
     Ok(values)
 }
 
+/// One column of a CSV text with a header row. Blank lines and lines starting with `#` are
+/// skipped; every other line must have as many comma-separated fields as the header. Errors
+/// name the line as an editor shows it (1-based, counting skipped lines) and, for a bad cell,
+/// the column: a ragged row (with both field counts), a non-numeric cell, a NaN or infinite
+/// value, no data rows at all.
 fn read_csv_column(text: &str, column: Option<&str>) -> Result<Vec<f64>, String> {
     let mut lines = text
         .lines()
         .enumerate()
+        .map(|(k, l)| (k + 1, l))
         .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let (_, header) = lines.next().ok_or("the CSV file has no header row")?;
+    let (header_line, header) = lines.next().ok_or("the CSV file has no header row")?;
     let names: Vec<&str> = header
         .split(',')
         .map(|h| h.trim().trim_matches('"'))
@@ -184,18 +192,36 @@ fn read_csv_column(text: &str, column: Option<&str>) -> Result<Vec<f64>, String>
             },
         },
     };
+    let name = names[index];
     let mut out = Vec::new();
     for (line_no, line) in lines {
+        let fields = line.split(',').count();
+        if fields != names.len() {
+            return Err(format!(
+                "line {line_no} has {fields} fields, but the header (line {header_line}) has {}",
+                names.len()
+            ));
+        }
         let cell = line
             .split(',')
             .nth(index)
-            .ok_or_else(|| format!("line {} has no column {}", line_no + 1, names[index]))?;
-        let v: f64 = cell
+            .expect("field count checked")
             .trim()
-            .trim_matches('"')
+            .trim_matches('"');
+        let v: f64 = cell
             .parse()
-            .map_err(|_| format!("line {}: `{}` is not a number", line_no + 1, cell.trim()))?;
+            .map_err(|_| format!("line {line_no}, column `{name}`: `{cell}` is not a number"))?;
+        if !v.is_finite() {
+            return Err(format!(
+                "line {line_no}, column `{name}`: `{cell}` is not finite (NaN or infinite)"
+            ));
+        }
         out.push(v);
+    }
+    if out.is_empty() {
+        return Err(format!(
+            "the series is empty: no data rows after the header (line {header_line})"
+        ));
     }
     Ok(out)
 }
@@ -408,6 +434,55 @@ mod tests {
             .to_string()
             .contains("cannot read"));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A CSV row with more or fewer fields than the header is an error naming its 1-based line
+    /// (as an editor shows it, counting blank and `#` lines) and both field counts.
+    #[test]
+    fn csv_ragged_rows_name_line_and_counts() {
+        let e = read_csv_column("t,x\n0,1\n1,2,3\n", Some("x")).unwrap_err();
+        assert!(
+            e.contains("line 3 has 3 fields") && e.contains("header (line 1) has 2"),
+            "{e}"
+        );
+        let e = read_csv_column("# comment\n\nt,x\n0,1\n\n2\n", Some("t")).unwrap_err();
+        assert!(
+            e.contains("line 6 has 1 fields") && e.contains("header (line 3) has 2"),
+            "{e}"
+        );
+        // A trailing comma is one field more.
+        let e = read_csv_column("x\n1,\n", None).unwrap_err();
+        assert!(e.contains("line 2 has 2 fields"), "{e}");
+        // Blank and comment lines are skipped, not counted as rows.
+        assert_eq!(
+            read_csv_column("t,x\n\n# note\n0,1.5\n1,2\n", Some("x")).unwrap(),
+            vec![1.5, 2.0]
+        );
+    }
+
+    /// A non-numeric cell, a NaN or an infinite value names the line and the column; a file
+    /// with a header but no data rows is an empty series.
+    #[test]
+    fn csv_bad_cells_name_line_and_column() {
+        let e = read_csv_column("t,x\n0,1\n1,abc\n", Some("x")).unwrap_err();
+        assert!(
+            e.contains("line 3, column `x`") && e.contains("`abc` is not a number"),
+            "{e}"
+        );
+        for bad in ["nan", "NaN", "inf", "-inf"] {
+            let e = read_csv_column(&format!("t,x\n0,{bad}\n"), Some("x")).unwrap_err();
+            assert!(
+                e.contains("line 2, column `x`") && e.contains("not finite"),
+                "{e}"
+            );
+        }
+        let e = read_csv_column("t,x\n\n", Some("x")).unwrap_err();
+        assert!(e.contains("empty") && e.contains("line 1"), "{e}");
+        // A bad cell in another column is not looked at (only the field count is).
+        assert_eq!(
+            read_csv_column("t,x\nabc,1\n", Some("x")).unwrap(),
+            vec![1.0]
+        );
     }
 
     /// Atomic write leaves no temporary file and replaces an existing file.

@@ -16,6 +16,7 @@ pub mod family;
 pub mod gear_pair;
 pub mod integrate;
 pub mod io;
+pub mod limits;
 pub mod model;
 pub mod reference;
 pub mod runner;

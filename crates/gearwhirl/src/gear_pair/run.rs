@@ -48,7 +48,19 @@ impl RunSettings {
             self.steps_per_mesh_period,
             4,
         )?;
+        // Upper bounds keep one run's time and memory bounded ([`crate::limits`]).
+        crate::error::require_count_in(
+            format_args!("{prefix}.steps_per_mesh_period"),
+            self.steps_per_mesh_period,
+            4,
+            crate::limits::MAX_STEPS_PER_MESH_PERIOD,
+        )?;
         require_positive(format_args!("{prefix}.duration_s"), self.duration_s)?;
+        crate::error::require_positive_at_most(
+            format_args!("{prefix}.duration_s"),
+            self.duration_s,
+            crate::limits::MAX_DURATION_S,
+        )?;
         require_in_left_open(
             format_args!("{prefix}.statistics_fraction"),
             self.statistics_fraction,

@@ -26,7 +26,7 @@ use super::bearing::FilmLaw;
 use super::rotor_components::{
     film_eccentricity_squared, Disc, GearBody, GearMesh, HousingGroups, MeshLine, Planar, Station,
 };
-use crate::error::{require_non_negative, require_positive, InputError};
+use crate::error::{require_in_closed, require_positive, require_positive_at_most, InputError};
 use crate::system::{DynamicalSystem, StateFault};
 use std::f64::consts::TAU;
 
@@ -222,79 +222,146 @@ impl Parameters {
             )?;
         }
         let f = |n: &str| format!("{prefix}{n}");
+        // Every field has a finite range: (0, max] for quantities that must be positive,
+        // [0, max] for those that may vanish (bounds: [`crate::limits`]).
+        use crate::limits::*;
         let positive = [
-            ("rotor_mass_kg", self.rotor_mass_kg),
-            ("journal_mass_kg", self.journal_mass_kg),
-            ("housing_mass_kg", self.housing_mass_kg),
-            ("shaft_stiffness_n_per_m", self.shaft_stiffness_n_per_m),
+            ("rotor_mass_kg", self.rotor_mass_kg, MAX_MASS_KG),
+            ("journal_mass_kg", self.journal_mass_kg, MAX_MASS_KG),
+            ("housing_mass_kg", self.housing_mass_kg, MAX_MASS_KG),
+            (
+                "shaft_stiffness_n_per_m",
+                self.shaft_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
+            ),
             (
                 "suspension_stiffness_n_per_m",
                 self.suspension_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
             ),
-            ("gear_mass_kg", self.gear_mass_kg),
-            ("pinion_radius_m", self.pinion_radius_m),
-            ("gear_radius_m", self.gear_radius_m),
-            ("pinion_inertia_kg_m2", self.pinion_inertia_kg_m2),
-            ("gear_inertia_kg_m2", self.gear_inertia_kg_m2),
-            ("mesh_stiffness_n_per_m", self.mesh_stiffness_n_per_m),
-            ("pinion_teeth", self.pinion_teeth),
-            ("bearing_radius_m", self.bearing_radius_m),
-            ("bearing_length_m", self.bearing_length_m),
-            ("radial_clearance_m", self.radial_clearance_m),
-            ("viscosity_pa_s", self.viscosity_pa_s),
-            ("density_kg_per_m3", self.density_kg_per_m3),
-            ("pinion_mass_kg", self.pinion_mass_kg),
+            ("gear_mass_kg", self.gear_mass_kg, MAX_MASS_KG),
+            ("pinion_radius_m", self.pinion_radius_m, MAX_LENGTH_M),
+            ("gear_radius_m", self.gear_radius_m, MAX_LENGTH_M),
+            (
+                "pinion_inertia_kg_m2",
+                self.pinion_inertia_kg_m2,
+                MAX_INERTIA_KG_M2,
+            ),
+            (
+                "gear_inertia_kg_m2",
+                self.gear_inertia_kg_m2,
+                MAX_INERTIA_KG_M2,
+            ),
+            (
+                "mesh_stiffness_n_per_m",
+                self.mesh_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
+            ),
+            ("pinion_teeth", self.pinion_teeth, f64::from(MAX_TEETH)),
+            ("bearing_radius_m", self.bearing_radius_m, MAX_LENGTH_M),
+            ("bearing_length_m", self.bearing_length_m, MAX_LENGTH_M),
+            ("viscosity_pa_s", self.viscosity_pa_s, MAX_VISCOSITY_PA_S),
+            (
+                "density_kg_per_m3",
+                self.density_kg_per_m3,
+                MAX_DENSITY_KG_PER_M3,
+            ),
+            ("pinion_mass_kg", self.pinion_mass_kg, MAX_MASS_KG),
             (
                 "pinion_joint_stiffness_n_per_m",
                 self.pinion_joint_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
             ),
-            ("housing2_mass_kg", self.housing2_mass_kg),
+            ("housing2_mass_kg", self.housing2_mass_kg, MAX_MASS_KG),
             (
                 "suspension2_stiffness_n_per_m",
                 self.suspension2_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
             ),
         ];
-        for (n, v) in positive {
-            require_positive(&f(n), v)?;
+        for (n, v, max) in positive {
+            require_positive_at_most(&f(n), v, max)?;
+        }
+        let c = self.radial_clearance_m;
+        if !(c > 0.0 && c < MAX_CLEARANCE_M) {
+            return Err(InputError::range(
+                f("radial_clearance_m"),
+                crate::error::compact_number(c),
+                format!("(0, {MAX_CLEARANCE_M}) m, i.e. > 0 and below 10 cm"),
+            ));
         }
         let non_negative = [
             (
                 "suspension_cubic_stiffness_n_per_m3",
                 self.suspension_cubic_stiffness_n_per_m3,
+                MAX_CUBIC_STIFFNESS_N_PER_M3,
             ),
-            ("rotor_damping_ns_per_m", self.rotor_damping_ns_per_m),
-            ("journal_damping_ns_per_m", self.journal_damping_ns_per_m),
-            ("housing_damping_ns_per_m", self.housing_damping_ns_per_m),
+            (
+                "rotor_damping_ns_per_m",
+                self.rotor_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
+            ),
+            (
+                "journal_damping_ns_per_m",
+                self.journal_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
+            ),
+            (
+                "housing_damping_ns_per_m",
+                self.housing_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
+            ),
             (
                 "housing_quadratic_damping_ns2_per_m2",
                 self.housing_quadratic_damping_ns2_per_m2,
+                MAX_QUADRATIC_DAMPING_NS2_PER_M2,
             ),
             (
                 "gear_support_stiffness_n_per_m",
                 self.gear_support_stiffness_n_per_m,
+                MAX_STIFFNESS_N_PER_M,
             ),
             (
                 "gear_support_damping_ns_per_m",
                 self.gear_support_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
             ),
-            ("mesh_damping_ratio", self.mesh_damping_ratio),
-            ("half_backlash_m", self.half_backlash_m),
-            ("transmission_error_m", self.transmission_error_m),
-            ("preload_n", self.preload_n),
-            ("unbalance_m", self.unbalance_m),
-            ("gravity_m_per_s2", self.gravity_m_per_s2),
+            (
+                "mesh_damping_ratio",
+                self.mesh_damping_ratio,
+                MAX_DAMPING_RATIO,
+            ),
+            ("half_backlash_m", self.half_backlash_m, MAX_OFFSET_M),
+            (
+                "transmission_error_m",
+                self.transmission_error_m,
+                MAX_OFFSET_M,
+            ),
+            ("preload_n", self.preload_n, MAX_FORCE_N),
+            ("unbalance_m", self.unbalance_m, MAX_OFFSET_M),
+            (
+                "gravity_m_per_s2",
+                self.gravity_m_per_s2,
+                MAX_GRAVITY_M_PER_S2,
+            ),
             (
                 "pinion_joint_damping_ns_per_m",
                 self.pinion_joint_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
             ),
             (
                 "suspension2_cubic_stiffness_n_per_m3",
                 self.suspension2_cubic_stiffness_n_per_m3,
+                MAX_CUBIC_STIFFNESS_N_PER_M3,
             ),
-            ("housing2_damping_ns_per_m", self.housing2_damping_ns_per_m),
+            (
+                "housing2_damping_ns_per_m",
+                self.housing2_damping_ns_per_m,
+                MAX_DAMPING_NS_PER_M,
+            ),
         ];
-        for (n, v) in non_negative {
-            require_non_negative(&f(n), v)?;
+        for (n, v, max) in non_negative {
+            require_in_closed(&f(n), v, 0.0, max)?;
         }
         let em = self.mesh_stiffness_variation;
         if !(em.is_finite() && (0.0..1.0).contains(&em)) {

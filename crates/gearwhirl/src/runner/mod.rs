@@ -281,7 +281,9 @@ pub(crate) fn load_study<T: serde::Serialize>(
 }
 
 /// The registry entry the request selects for `command`: its preset (or `default` when it
-/// names none), refused when unknown or when its family does not take `command`.
+/// names none), refused when unknown or when its family does not take `command`, and refused
+/// when its `out` folder cannot be used ([`output::check_out_dir`]): every command calls this
+/// first, so a bad `--out` is reported before any computation.
 pub fn select(
     req: &Request,
     command: &str,
@@ -290,6 +292,9 @@ pub fn select(
     let name = req.preset_name().unwrap_or_else(|| default.to_string());
     let info = family::preset(&name)?;
     family::require_command(info, command)?;
+    if let Some(out) = &req.out {
+        output::check_out_dir(out)?;
+    }
     Ok(info)
 }
 

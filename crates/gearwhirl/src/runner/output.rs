@@ -5,6 +5,47 @@ use crate::io::{write_atomic, write_csv, write_npy};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
+/// Refuses an output folder (`--out`) that cannot be used, before any computation: an
+/// existing regular file, a folder that cannot be created (a path component is a file, the
+/// parent is not writable, ...) or a folder in which no file can be created. Writability is
+/// probed by creating the folder and a temporary file in it; the file and every folder the
+/// probe created are removed again, so a refused or later failing command leaves nothing
+/// behind. An existing folder (for instance the results of an earlier run, reused by
+/// `--resume`) is accepted and left as it is.
+pub fn check_out_dir(dir: &Path) -> Result<(), RunError> {
+    let refuse = |why: String| RunError::Input(format!("--out {}: {why}", dir.display()));
+    if dir.as_os_str().is_empty() {
+        return Err(refuse("an empty path is not an output folder".into()));
+    }
+    if let Ok(meta) = std::fs::metadata(dir) {
+        if !meta.is_dir() {
+            return Err(refuse(
+                "is an existing file, not a folder (give a folder for the results)".into(),
+            ));
+        }
+    }
+    // The folders the probe creates, deepest first (removed again afterwards).
+    let created: Vec<PathBuf> = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && std::fs::symlink_metadata(a).is_err())
+        .map(Path::to_path_buf)
+        .collect();
+    let clean_up = || {
+        for d in &created {
+            let _ = std::fs::remove_dir(d);
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        clean_up();
+        return Err(refuse(format!("cannot create the output folder: {e}")));
+    }
+    let probe = dir.join(format!(".gearwhirl-write-probe-{}", std::process::id()));
+    let written = std::fs::File::create(&probe).and_then(|f| f.sync_all());
+    let _ = std::fs::remove_file(&probe);
+    clean_up();
+    written.map_err(|e| refuse(format!("the output folder is not writable: {e}")))
+}
+
 /// An output folder and the list of files written into it.
 pub struct OutDir {
     /// The folder.

@@ -8,7 +8,7 @@
 
 use super::mesh::GearGeometry;
 use crate::error::{
-    require_at_least, require_count_at_least, require_finite, require_in_open,
+    require_at_least, require_count_at_least, require_count_in, require_finite, require_in_open,
     require_non_negative, require_positive, InputError,
 };
 
@@ -408,8 +408,128 @@ impl GearPairParameters {
             require_finite(&format!("parameters.ste_m[{i}].amplitude_m"), h.amplitude_m)?;
             require_finite(&format!("parameters.ste_m[{i}].phase_deg"), h.phase_deg)?;
         }
-        require_positive("operating.pinion_speed_rpm", operating.pinion_speed_rpm)?;
-        require_finite("operating.input_torque_nm", operating.input_torque_nm)?;
+        // Upper bounds beyond which an input is absurd ([`crate::limits`]); the signs and
+        // finiteness are checked above, with their own messages.
+        {
+            use crate::error::{require_in_closed, require_positive_at_most};
+            use crate::limits::*;
+            for (n, z) in [
+                ("pinion_teeth", self.pinion_teeth),
+                ("gear_teeth", self.gear_teeth),
+            ] {
+                require_count_in(&f(n), z, 5, MAX_TEETH)?;
+            }
+            for (n, v, max) in [
+                ("module_m", self.module_m, MAX_MODULE_M),
+                ("face_width_m", self.face_width_m, MAX_LENGTH_M),
+                ("pinion_mass_kg", self.pinion_mass_kg, MAX_MASS_KG),
+                ("gear_mass_kg", self.gear_mass_kg, MAX_MASS_KG),
+                (
+                    "pinion_inertia_kg_m2",
+                    self.pinion_inertia_kg_m2,
+                    MAX_INERTIA_KG_M2,
+                ),
+                (
+                    "gear_inertia_kg_m2",
+                    self.gear_inertia_kg_m2,
+                    MAX_INERTIA_KG_M2,
+                ),
+                (
+                    "mesh_stiffness_n_per_m",
+                    self.mesh_stiffness_n_per_m,
+                    MAX_STIFFNESS_N_PER_M,
+                ),
+                ("bearing_radius_m", self.bearing_radius_m, MAX_LENGTH_M),
+                ("bearing_length_m", self.bearing_length_m, MAX_LENGTH_M),
+                ("viscosity_pa_s", self.viscosity_pa_s, MAX_VISCOSITY_PA_S),
+                (
+                    "oil_density_kg_m3",
+                    self.oil_density_kg_m3,
+                    MAX_DENSITY_KG_PER_M3,
+                ),
+            ] {
+                require_positive_at_most(&f(n), v, max)?;
+            }
+            let c = self.bearing_clearance_m;
+            if c >= MAX_CLEARANCE_M {
+                return Err(InputError::range(
+                    f("bearing_clearance_m"),
+                    crate::error::compact_number(c),
+                    format!("(0, {MAX_CLEARANCE_M}) m, i.e. > 0 and below 10 cm"),
+                ));
+            }
+            for (n, v, max) in [
+                (
+                    "mesh_damping_ratio",
+                    self.mesh_damping_ratio,
+                    MAX_DAMPING_RATIO,
+                ),
+                ("gravity_m_s2", self.gravity_m_s2, MAX_GRAVITY_M_PER_S2),
+                ("pinion_unbalance_m", self.pinion_unbalance_m, MAX_OFFSET_M),
+                ("gear_unbalance_m", self.gear_unbalance_m, MAX_OFFSET_M),
+                (
+                    "bearing_roughness_m",
+                    self.bearing_roughness_m,
+                    MAX_OFFSET_M,
+                ),
+                (
+                    "pinion_torsional_stiffness_nm_per_rad",
+                    self.pinion_torsional_stiffness_nm_per_rad,
+                    MAX_TORSIONAL_STIFFNESS_NM_PER_RAD,
+                ),
+                (
+                    "gear_torsional_stiffness_nm_per_rad",
+                    self.gear_torsional_stiffness_nm_per_rad,
+                    MAX_TORSIONAL_STIFFNESS_NM_PER_RAD,
+                ),
+                (
+                    "pinion_torsional_damping_nms_per_rad",
+                    self.pinion_torsional_damping_nms_per_rad,
+                    MAX_DAMPING_NS_PER_M,
+                ),
+                (
+                    "gear_torsional_damping_nms_per_rad",
+                    self.gear_torsional_damping_nms_per_rad,
+                    MAX_DAMPING_NS_PER_M,
+                ),
+                (
+                    "lateral_damping_ns_per_m",
+                    self.lateral_damping_ns_per_m,
+                    MAX_DAMPING_NS_PER_M,
+                ),
+            ] {
+                require_in_closed(&f(n), v, 0.0, max)?;
+            }
+            for (n, v) in [
+                ("backlash_m", self.backlash_m),
+                ("ste_mean_m", self.ste_mean_m),
+                ("pinion_bearing_shift_x_m", self.pinion_bearing_shift_x_m),
+                ("pinion_bearing_shift_y_m", self.pinion_bearing_shift_y_m),
+                ("gear_bearing_shift_x_m", self.gear_bearing_shift_x_m),
+                ("gear_bearing_shift_y_m", self.gear_bearing_shift_y_m),
+            ] {
+                require_in_closed(&f(n), v, -MAX_OFFSET_M, MAX_OFFSET_M)?;
+            }
+            for (i, h) in self.ste_m.iter().enumerate() {
+                require_in_closed(
+                    format_args!("parameters.ste_m[{i}].amplitude_m"),
+                    h.amplitude_m,
+                    -MAX_OFFSET_M,
+                    MAX_OFFSET_M,
+                )?;
+            }
+            require_positive_at_most(
+                "operating.pinion_speed_rpm",
+                operating.pinion_speed_rpm,
+                MAX_SPEED_RPM,
+            )?;
+            require_in_closed(
+                "operating.input_torque_nm",
+                operating.input_torque_nm,
+                -MAX_TORQUE_NM,
+                MAX_TORQUE_NM,
+            )?;
+        }
 
         let geometry = GearGeometry::new(self);
         let eps_c = geometry.contact_ratio;
