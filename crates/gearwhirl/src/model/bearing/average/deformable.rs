@@ -36,7 +36,7 @@
 //! step of 4·10⁻⁵ in ε (found by the continuity test). So the grid pressures take the factors
 //! from a table of the same exact functions *without* breakpoints: each jump or kink is
 //! bridged by the C¹ Hermite cubic of the table piece that holds it (relative width ≤ 1/64 in
-//! H̃) [REC]. The grid sums are then C¹ in the state; the Level-1 part F₁ keeps the exact fits.
+//! H̃) \[REC\]. The grid sums are then C¹ in the state; the Level-1 part F₁ keeps the exact fits.
 //!
 //! **Force.** F = F₁ + [S(Δ) − S(0)]: the fast Level-1 force F₁ of the rigid film plus the
 //! change of the grid's midpoint sum S caused by the deformation. Zero compliance gives
