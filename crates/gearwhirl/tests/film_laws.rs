@@ -286,6 +286,51 @@ mod gear_pair {
         }
     }
 
+    /// Oracle: Level 2 → Level 1 as the liner's compliance → 0 (the Level-2 force is the
+    /// Level-1 force plus the grid change caused by the deformation, zero without it). With
+    /// a liner of 10¹⁸ Pa the two laws agree to 1e-8 of the force on both journals; with a
+    /// soft liner (10 MPa, 5 mm) the coupling converges and lowers the force of the
+    /// journals, which are pressed toward the bush, by more than 0.1 % (the deformation
+    /// opens the film where the pressure is high). The quasistatic Newton converges with the
+    /// Level-2 law's finite-difference Jacobian (default white-metal liner).
+    #[test]
+    fn level2_tends_to_level1_and_a_soft_liner_lowers_the_force() {
+        let op = OperatingPoint::default();
+        let level1 = BacklashGearPair::new(&with(BearingFilmLaw::Level1), &op).unwrap();
+        let stiff = GearPairParameters {
+            bearing_bush_modulus_pa: 1e18,
+            ..with(BearingFilmLaw::Level2)
+        };
+        let level2 = BacklashGearPair::new(&stiff, &op).unwrap();
+        assert_eq!(level2.films()[0].name(), "level-2");
+        let c = 100e-6;
+        let q = [0.5 * c, -0.6 * c, 0.0, -0.3 * c, -0.65 * c, 0.0];
+        let v = [0.01, -0.02, 0.0, 0.015, 0.005, 0.0];
+        let (a, b) = (level2.bearing_forces(&q, &v), level1.bearing_forces(&q, &v));
+        for k in 0..2 {
+            let e = (a[k][0] - b[k][0]).hypot(a[k][1] - b[k][1]) / b[k][0].hypot(b[k][1]);
+            assert!(e < 1e-8, "journal {k}: {:?} vs {:?} ({e})", a[k], b[k]);
+        }
+        let soft = GearPairParameters {
+            bearing_bush_modulus_pa: 1e7,
+            bearing_bush_thickness_m: 5e-3,
+            ..with(BearingFilmLaw::Level2)
+        };
+        let soft = BacklashGearPair::new(&soft, &op).unwrap();
+        let s = soft.bearing_forces(&q, &v);
+        for k in 0..2 {
+            let (fs, f1) = (s[k][0].hypot(s[k][1]), b[k][0].hypot(b[k][1]));
+            eprintln!("journal {k}: soft liner {fs:.6e} N vs rigid {f1:.6e} N");
+            assert!(
+                fs.is_finite() && fs < 0.999 * f1,
+                "journal {k}: {fs} vs {f1}"
+            );
+        }
+        let default = BacklashGearPair::new(&with(BearingFilmLaw::Level2), &op).unwrap();
+        let eq = quasistatic_equilibrium(&default, None, &EquilibriumSettings::default()).unwrap();
+        assert!(eq.pinion.eccentricity_ratio > 0.0 && eq.pinion.eccentricity_ratio < 1.0);
+    }
+
     /// The gear pair's film keys are validated with their names.
     #[test]
     fn bad_bearing_film_keys_name_their_field() {

@@ -414,7 +414,7 @@ pub fn bearing_film(p: &GearPairParameters, speed_rad_s: f64) -> Result<Film, In
     use std::sync::Arc;
     Ok(match p.bearing_film_law {
         BearingFilmLaw::ShortCapone => Film::ShortCapone,
-        BearingFilmLaw::Level1 => {
+        BearingFilmLaw::Level1 | BearingFilmLaw::Level2 => {
             let c = p.bearing_clearance_m;
             let mixed = if p.bearing_roughness_m > 0.0 {
                 let r = Roughness::new(0.0, p.bearing_roughness_m, 1.0, 1.0).map_err(|e| {
@@ -448,10 +448,46 @@ pub fn bearing_film(p: &GearPairParameters, speed_rad_s: f64) -> Result<Film, In
             };
             let re = p.oil_density_kg_m3 * speed_rad_s * p.bearing_radius_m * c / p.viscosity_pa_s;
             let turbulence = crate::config::turbulence_model(p.bearing_turbulence);
-            Film::Level1(Arc::new(
-                FastAverageShortFilm::new(turbulence, re, mixed)
-                    .map_err(|e| e.renamed("turbulence.", "parameters.bearing_"))?,
-            ))
+            if p.bearing_film_law == BearingFilmLaw::Level1 {
+                Film::Level1(Arc::new(
+                    FastAverageShortFilm::new(turbulence, re, mixed)
+                        .map_err(|e| e.renamed("turbulence.", "parameters.bearing_"))?,
+                ))
+            } else {
+                use crate::model::bearing::average::deformable::{
+                    BushCompliance, CouplingSettings, DeformableShortFilm,
+                };
+                let material = crate::model::bearing::bush::BushMaterial {
+                    modulus_pa: p.bearing_bush_modulus_pa,
+                    poisson: p.bearing_bush_poisson,
+                    thickness_m: p.bearing_bush_thickness_m,
+                };
+                material
+                    .validate()
+                    .map_err(|e| e.renamed("bush.", "parameters.bearing_bush_"))?;
+                Film::Level2(Arc::new(
+                    DeformableShortFilm::new(
+                        144,
+                        turbulence,
+                        re,
+                        mixed,
+                        BushCompliance::Winkler(material.winkler_compliance()),
+                        c,
+                        p.bearing_length_m,
+                        p.viscosity_pa_s,
+                        speed_rad_s,
+                        CouplingSettings {
+                            relaxation: 1.0,
+                            max_sweeps: 60,
+                            tolerance: 1e-6,
+                        },
+                    )
+                    .map_err(|e| {
+                        e.renamed("turbulence.", "parameters.bearing_")
+                            .renamed("bush.", "parameters.bearing_bush_")
+                    })?,
+                ))
+            }
         }
         BearingFilmLaw::Finite => {
             let settings = FiniteFilmSettings {

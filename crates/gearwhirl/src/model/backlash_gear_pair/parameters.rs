@@ -45,6 +45,11 @@ pub enum BearingFilmLaw {
     /// `bearing_turbulence`, no asperity contact unless `bearing_asperity_modulus_pa` > 0).
     #[serde(rename = "level-1")]
     Level1,
+    /// Level 2: Level 1 on a Winkler elastic liner (`bearing_bush_modulus_pa`,
+    /// `bearing_bush_poisson`, `bearing_bush_thickness_m`), 144 grid points, the per-point
+    /// bracketed Newton of `average::DeformableShortFilm`.
+    #[serde(rename = "level-2")]
+    Level2,
     /// The finite-length Reynolds solver, tabulated over (ε, α), cavitation
     /// `bearing_finite_cavitation`.
     Finite,
@@ -170,6 +175,13 @@ pub struct GearPairParameters {
     /// Composite modulus E′ of the asperity contact \[Pa\] (Level 1; 0: no contact; with
     /// ηβσ = 0.05, σ/β = 0.001).
     pub bearing_asperity_modulus_pa: f64,
+    /// Young's modulus of the bearing liner \[Pa\] (Level 2; default 52 GPa, a tin-based white
+    /// metal \[REC\]).
+    pub bearing_bush_modulus_pa: f64,
+    /// Poisson ratio of the liner, in [0, 0.5) (Level 2; default 0.33).
+    pub bearing_bush_poisson: f64,
+    /// Thickness of the liner \[m\] on a rigid housing (Level 2; default 1 mm).
+    pub bearing_bush_thickness_m: f64,
     /// Cavitation model of the finite film: `half-sommerfeld`, `swift-stieber` (default)
     /// or `raimondi-boyd`.
     pub bearing_finite_cavitation: crate::model::bearing::finite::study::CavitationName,
@@ -243,6 +255,9 @@ impl Default for GearPairParameters {
             bearing_turbulence: crate::config::TurbulenceName::Laminar,
             oil_density_kg_m3: 870.0,
             bearing_asperity_modulus_pa: 0.0,
+            bearing_bush_modulus_pa: 52.0e9,
+            bearing_bush_poisson: 0.33,
+            bearing_bush_thickness_m: 1.0e-3,
             bearing_finite_cavitation:
                 crate::model::bearing::finite::study::CavitationName::SwiftStieber,
             pinion_bearing_shift_x_m: 0.0,
@@ -351,6 +366,15 @@ impl GearPairParameters {
             &f("bearing_asperity_modulus_pa"),
             self.bearing_asperity_modulus_pa,
         )?;
+        if self.bearing_film_law == BearingFilmLaw::Level2 {
+            crate::model::bearing::bush::BushMaterial {
+                modulus_pa: self.bearing_bush_modulus_pa,
+                poisson: self.bearing_bush_poisson,
+                thickness_m: self.bearing_bush_thickness_m,
+            }
+            .validate()
+            .map_err(|e| e.renamed("bush.", &f("bearing_bush_")))?;
+        }
         if self.bearing_film_law == BearingFilmLaw::Finite
             && self.bearing_finite_cavitation
                 == crate::model::bearing::finite::study::CavitationName::Jfo
@@ -662,7 +686,7 @@ pub fn parameter_keys() -> &'static [(&'static str, &'static str, &'static str)]
         ),
         (
             "bearing_film_law",
-            "short-capone|level-1|finite",
+            "short-capone|level-1|level-2|finite",
             "film force law of the journal bearings",
         ),
         (
@@ -684,6 +708,21 @@ pub fn parameter_keys() -> &'static [(&'static str, &'static str, &'static str)]
             "bearing_asperity_modulus_pa",
             "Pa",
             "Greenwood-Tripp composite modulus (level-1; 0 = no contact)",
+        ),
+        (
+            "bearing_bush_modulus_pa",
+            "Pa",
+            "Young's modulus of the liner (level-2; 52e9)",
+        ),
+        (
+            "bearing_bush_poisson",
+            "-",
+            "Poisson ratio of the liner (level-2; 0.33)",
+        ),
+        (
+            "bearing_bush_thickness_m",
+            "m",
+            "liner thickness on a rigid housing (level-2; 1e-3)",
         ),
         (
             "bearing_finite_cavitation",

@@ -47,11 +47,16 @@ use crate::error::InputError;
 use std::f64::consts::{PI, TAU};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Gauss–Legendre points per sub-interval with tabulated factors (turbulence, roughness):
-/// 10 points left errors up to 1.4e-6 at ε ≈ 0.9 (the turbulence factor's branch point
-/// near the film maximum); 16 bring them to ~1e-9 (measured against the 1 048 576-point
-/// midpoint rule).
-pub const GAUSS_POINTS: usize = 16;
+/// Gauss–Legendre points per sub-interval with tabulated factors (turbulence, roughness).
+/// Against a 2²⁰-point midpoint reference on a smooth turbulent film (no jumps, so the
+/// reference is good to ~1e-12): 10 points left errors up to 1.4e-6 at ε ≈ 0.9 (the
+/// turbulence factor's branch point near the film maximum), 16 ~1e-9; 12 is the cost/accuracy
+/// choice, tested to [`GAUSS_REFERENCE_TOL`].
+pub const GAUSS_POINTS: usize = 12;
+
+/// Tolerance of the 12-point rule against the 2²⁰-point reference on smooth turbulent films
+/// (`fast_rule_error_against_a_fine_reference`): far below any modelling error of the fits.
+pub const GAUSS_REFERENCE_TOL: f64 = 1e-6;
 
 /// Gauss–Legendre points per sub-interval of a smooth laminar film, whose integrand is a
 /// trigonometric polynomial of degree 2 in γ: error ~1e-13 against Capone (tested).
@@ -647,7 +652,7 @@ impl FastAverageShortFilm {
             let q = match table {
                 None => g.max(0.0),
                 Some(t) => {
-                    let f = t.eval(p.h);
+                    let f = t.eval_film(p.h);
                     let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
                     (f[0] * g + f[1] * w).max(0.0) * f[2]
                 }
@@ -714,8 +719,8 @@ impl FastAverageShortFilm {
     fn q_at(&self, ctx: &Ctx, u: f64) -> f64 {
         let p = ctx.geo.point(u);
         let f = match &self.table {
-            Some(t) => t.eval(p.h),
-            None => [1.0, 0.0, 1.0, 0.0],
+            Some(t) => t.eval_film(p.h),
+            None => [1.0, 0.0, 1.0],
         };
         let g = 0.5 * (ctx.by * p.ct - ctx.bx * p.st);
         let w = 0.5 * (ctx.y * p.ct - ctx.x * p.st);
@@ -1158,6 +1163,29 @@ mod tests {
             }
             eprintln!("{name}: windows answered {answered} of {total}");
             assert!(2 * answered >= total, "{name}: only {answered} of {total}");
+        }
+    }
+
+    /// Oracle: the midpoint rule with 2²⁰ points on the two smooth turbulent settings (no
+    /// factor jumps: the reference's error is O(n⁻²) ≈ 1e-12 from the rupture kinks), at 12
+    /// random states with ε ≤ 0.95 and one at ε = 0.9; the fast 12-point rule is within
+    /// [`GAUSS_REFERENCE_TOL`] relative.
+    #[test]
+    fn fast_rule_error_against_a_fine_reference() {
+        let mut rng = SplitMix64::new(0xFA57_0006);
+        let mut states: Vec<[f64; 4]> = (0..12).map(|_| state(&mut rng)).collect();
+        states.push([0.9, 0.0, 0.02, -0.03]);
+        for (name, t, re, m) in settings().into_iter().filter(|s| s.3.is_none()) {
+            let f = FastAverageShortFilm::new(t, re, m).unwrap();
+            let reference = AverageShortFilm::new(1 << 20, t, re, m).unwrap();
+            let mut worst = 0.0f64;
+            for s in &states {
+                let got = f.force_unit_spin(s[0], s[1], s[2], s[3]);
+                let want = reference.force_unit_spin(s[0], s[1], s[2], s[3]);
+                worst = worst.max(rel_err(got, want, FLOOR));
+            }
+            eprintln!("{name}: worst {worst:.2e}");
+            assert!(worst < GAUSS_REFERENCE_TOL, "{name}: {worst:e}");
         }
     }
 

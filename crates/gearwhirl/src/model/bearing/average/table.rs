@@ -217,6 +217,19 @@ impl FactorTable {
         out
     }
 
+    /// The film factors a, b, c at `h` (not the contact factor k).
+    #[inline(always)]
+    pub(crate) fn eval_film(&self, h: f64) -> [f64; 3] {
+        let p = self.piece(h);
+        let t = (h - p.lo) * p.inv_width;
+        let mut out = [0.0; 3];
+        for m in 0..3 {
+            let c = &p.coef[m];
+            out[m] = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+        }
+        out
+    }
+
     /// The factors at `h` and their derivatives d/dH̃.
     #[inline(always)]
     pub(crate) fn eval_with_derivative(&self, h: f64) -> ([f64; FACTORS], [f64; FACTORS]) {
