@@ -489,9 +489,7 @@ impl DeformableShortFilm {
                 // Newton from the F ≤ 0 end (P ~ H̃⁻³ is convex, so F is concave and
                 // increasing on the physical branch, and Newton from below approaches the
                 // root monotonically).
-                let (mut f, mut df) = if done {
-                    (0.0, 1.0)
-                } else if a == 0.0 {
+                let (mut f, mut df) = if a == 0.0 {
                     (-d0 * p0, 1.0 - d0 * dp0)
                 } else {
                     z = a;
