@@ -380,23 +380,18 @@ impl DeformableShortFilm {
             // r = D P − Δ (D P written into `slope`'s partner below).
             let (mut rmax, mut tmax) = (0.0f64, 0.0f64);
             let mut target = [0.0; MAX_GRID_POINTS];
-            if self.row.len() == 1 {
-                for k in 0..n {
-                    target[k] = d0 * total[k];
+            // (A Winkler row, length 1, is solved by `solve_winkler`.)
+            for (k, t) in target.iter_mut().enumerate().take(n) {
+                // D_kl = row[(l − k) mod n].
+                let (tail, head) = self.row.split_at(n - k);
+                let mut acc = 0.0;
+                for (r, p) in head.iter().zip(&total[..k]) {
+                    acc += r * p;
                 }
-            } else {
-                for (k, t) in target.iter_mut().enumerate().take(n) {
-                    // D_kl = row[(l − k) mod n].
-                    let (tail, head) = self.row.split_at(n - k);
-                    let mut acc = 0.0;
-                    for (r, p) in head.iter().zip(&total[..k]) {
-                        acc += r * p;
-                    }
-                    for (r, p) in tail.iter().zip(&total[k..n]) {
-                        acc += r * p;
-                    }
-                    *t = acc;
+                for (r, p) in tail.iter().zip(&total[k..n]) {
+                    acc += r * p;
                 }
+                *t = acc;
             }
             for k in 0..n {
                 rmax = rmax.max((target[k] - delta[k]).abs());

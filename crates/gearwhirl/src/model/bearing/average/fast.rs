@@ -828,19 +828,7 @@ impl FastAverageShortFilm {
         }
         let cross = &mut cross[..nc];
         cross.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut n = 0;
-        for i in 0..nc {
-            let next = cross[(i + 1) % nc];
-            if cross[i].1 == next.1 {
-                return None;
-            }
-            if cross[i].1 {
-                starts[n] = cross[i].0;
-                ends[n] = next.0;
-                n += 1;
-            }
-        }
-        Some(n)
+        arcs_from_crossings(cross, starts, ends)
     }
 
     /// The positive arcs of Q (shear-flow films) as (start, end) in u, through u = ±1 when
@@ -875,17 +863,33 @@ impl FastAverageShortFilm {
             }
             return 0;
         }
-        // Each upward crossing starts an arc that ends at the next (cyclic) crossing.
-        let mut n = 0;
-        for i in 0..nc {
-            if cross[i].1 {
-                starts[n] = cross[i].0;
-                ends[n] = cross[(i + 1) % nc].0;
-                n += 1;
-            }
-        }
-        n
+        // Consecutive sign changes of a sampled function alternate, so this always succeeds.
+        arcs_from_crossings(&cross[..nc], starts, ends).unwrap_or(0)
     }
+}
+
+/// The positive arcs from the zeros of Q sorted by u, each `(u, upward)`: every upward crossing
+/// starts an arc that ends at the next (cyclic) crossing; returns their number, or `None` when
+/// two neighbours cross in the same direction (a zero was missed).
+fn arcs_from_crossings(
+    cross: &[(f64, bool)],
+    starts: &mut [f64; ROOT_SAMPLES],
+    ends: &mut [f64; ROOT_SAMPLES],
+) -> Option<usize> {
+    let nc = cross.len();
+    let mut n = 0;
+    for i in 0..nc {
+        let next = cross[(i + 1) % nc];
+        if cross[i].1 == next.1 {
+            return None;
+        }
+        if cross[i].1 {
+            starts[n] = cross[i].0;
+            ends[n] = next.0;
+            n += 1;
+        }
+    }
+    Some(n)
 }
 
 /// Per-evaluation constants.
