@@ -27,7 +27,7 @@ mod table;
 
 pub use deformable::{
     winkler_compliance, BushCompliance, CouplingSettings, CouplingStatus, DeformableForces,
-    DeformableShortFilm,
+    DeformableShortFilm, FILM_FLOOR, MAX_DEFORMED_ECCENTRICITY,
 };
 pub use fast::{FastAverageShortFilm, FastForces};
 

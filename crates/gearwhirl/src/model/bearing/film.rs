@@ -421,16 +421,23 @@ impl FilmForceLaw for DeformableShortFilm {
     }
 
     /// The Level-2 force; a p ↔ δ iteration that stops before its tolerance is
-    /// [`FilmStatus::NotConverged`] with its residual.
+    /// [`FilmStatus::NotConverged`] with its residual, and a film that closes
+    /// ([`super::average::CouplingStatus::closed`]) is [`FilmStatus::OutOfRange`]. The journal
+    /// may pass the rigid clearance circle (ε ≥ 1) as far as the bush gives way, up to
+    /// [`super::average::MAX_DEFORMED_ECCENTRICITY`].
     #[inline]
     fn evaluate(&self, k: &JournalKinematics) -> FilmEvaluation {
-        if k.eccentricity_squared() >= 1.0 || k.omega == 0.0 {
+        let e_max = super::average::MAX_DEFORMED_ECCENTRICITY;
+        let e2 = k.eccentricity_squared();
+        if e2.is_nan() || e2 >= e_max * e_max || k.omega == 0.0 {
             return FilmEvaluation::out_of_range();
         }
         let mut status = FilmStatus::Converged;
         let force = from_unit_spin(k, |x, y, xd, yd| {
             let r = DeformableShortFilm::evaluate(self, x, y, xd, yd);
-            if !r.status.converged {
+            if r.status.closed > 0 {
+                status = FilmStatus::OutOfRange;
+            } else if !r.status.converged {
                 status = FilmStatus::NotConverged {
                     residual: r.status.residual,
                     iterations: r.status.sweeps as u32,
