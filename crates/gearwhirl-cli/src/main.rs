@@ -136,6 +136,11 @@ enum Command {
         /// cascade of SIGNAL (`dte`, `x_p`, `y_p`, `x_g`, `y_g`) from the same runs.
         #[arg(long, value_name = "SIGNAL")]
         waterfall: Option<String>,
+        /// Compute only shard K of N of the fresh-start sweep points (indices i with
+        /// i mod N = K-1) and write OUT/shard-K-of-N.json, no figures; join the shards with
+        /// `gearwhirl merge`. Refused for continuation sweeps (a branch is serial).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// Run every analysis a study file lists.
     Run {
@@ -144,6 +149,11 @@ enum Command {
         /// Finish an interrupted run: reuse sweep points already saved in the output folder.
         #[arg(long)]
         resume: bool,
+        /// Compute only shard K of N of the fresh-start sweep points (indices i with
+        /// i mod N = K-1) and write OUT/shard-K-of-N.json, no figures; join the shards with
+        /// `gearwhirl merge`. Refused for continuation sweeps (a branch is serial).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// Largest Lyapunov exponent of a model (two-trajectory Benettin), and with --spectrum the
     /// full spectrum (QR of the tangent dynamics). Exponents per unit τ and per revolution.
@@ -203,6 +213,59 @@ enum Command {
         /// Finish an interrupted map: reuse the cells already saved in the output folder.
         #[arg(long)]
         resume: bool,
+        /// Compute only shard K of N of the fresh-start sweep points (indices i with
+        /// i mod N = K-1) and write OUT/shard-K-of-N.json, no figures; join the shards with
+        /// `gearwhirl merge`. Refused for continuation sweeps (a branch is serial).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+    },
+    /// Merge the shard files of a sharded `run`, `map` or `bifurcation` (`--shard K/N`) into
+    /// exactly the output of a single-machine run (figures, data, manifest), computing no
+    /// sweep point. All shards of one study and one N are needed, each once.
+    Merge {
+        /// The shard files (`shard-K-of-N.json`), in any order.
+        #[arg(required = true, value_name = "SHARD_FILES")]
+        files: Vec<PathBuf>,
+        /// Output folder of the merged result.
+        #[arg(long)]
+        out: PathBuf,
+        /// Print one JSON summary object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Worker threads (for the analyses the merge computes: cascades, orbits, ...).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Write (and with --submit submit) a SLURM array job that runs the study's N shards and a
+    /// merge job that depends on it (`--dependency=afterok`). Layout: OUT/slurm-array.sh,
+    /// OUT/slurm-merge.sh, OUT/shards/K, OUT/logs, merged result in OUT/result.
+    Slurm {
+        /// Study file (TOML) run by every task with `gearwhirl run --shard K/N`.
+        study: PathBuf,
+        /// Override a study key in every task (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Number of shards N (array tasks 1-N).
+        #[arg(long)]
+        shards: usize,
+        /// SLURM partition of both jobs.
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit of each job, HH:MM:SS or D-HH:MM:SS.
+        #[arg(long, value_name = "HH:MM:SS")]
+        time: Option<String>,
+        /// CPUs per task (each task's --threads).
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        /// Folder of the scripts, shards, logs and result (default gearwhirl-out/<stem>-slurm).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Submit both jobs with sbatch (the merge after the array succeeded).
+        #[arg(long)]
+        submit: bool,
+        /// Print one JSON summary object on stdout (scripts, job ids).
+        #[arg(long)]
+        json: bool,
     },
     /// List every study-file key with its default value (of the rotor, or of `--preset NAME`).
     Keys {
@@ -270,7 +333,8 @@ impl Command {
             | Command::Stability { study }
             | Command::Bearing { study }
             | Command::Response { study, .. } => study.threads,
-            Command::Keys { .. } => None,
+            Command::Merge { threads, .. } => *threads,
+            Command::Keys { .. } | Command::Slurm { .. } => None,
         }
     }
 }
@@ -323,8 +387,54 @@ fn main() -> ExitCode {
     runner::report::set_reporter(std::sync::Arc::new(progress::Terminal::default()));
     let result = match cli.command {
         Command::Simulate { study } => runner::simulate(&study.request()),
-        Command::Run { study, resume } => runner::run(&study.request(), resume).map(|_| ()),
-        Command::Map { study, resume } => runner::map(&study.request(), resume).map(|_| ()),
+        Command::Run {
+            study,
+            resume,
+            shard,
+        } => parse_shard(shard.as_deref())
+            .and_then(|s| runner::run_sharded(&study.request(), resume, s).map(|_| ())),
+        Command::Map {
+            study,
+            resume,
+            shard,
+        } => parse_shard(shard.as_deref())
+            .and_then(|s| runner::map_sharded(&study.request(), resume, s).map(|_| ())),
+        Command::Merge {
+            files, out, json, ..
+        } => runner::merge(&files, &out, json),
+        Command::Slurm {
+            study,
+            sets,
+            shards,
+            partition,
+            time,
+            cpus_per_task,
+            out,
+            submit,
+            json,
+        } => std::env::current_exe()
+            .map_err(|e| RunError::Compute(format!("cannot find this program's path: {e}")))
+            .and_then(|program| {
+                let out = out.unwrap_or_else(|| {
+                    let stem = study
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| "study".into());
+                    PathBuf::from("gearwhirl-out").join(format!("{stem}-slurm"))
+                });
+                runner::slurm::slurm(&runner::slurm::SlurmRequest {
+                    study,
+                    sets,
+                    shards,
+                    partition,
+                    time,
+                    cpus_per_task,
+                    out,
+                    program,
+                    submit,
+                    json,
+                })
+            }),
         Command::Bifurcation {
             study,
             param,
@@ -335,19 +445,23 @@ fn main() -> ExitCode {
             resume,
             mle,
             waterfall,
-        } => runner::bifurcation(
-            &study.request(),
-            &runner::SweepRequest {
-                param,
-                from,
-                to,
-                steps,
-                continuation: continuation.into(),
-                resume,
-                mle,
-                waterfall,
-            },
-        ),
+            shard,
+        } => parse_shard(shard.as_deref()).and_then(|s| {
+            runner::bifurcation_sharded(
+                &study.request(),
+                &runner::SweepRequest {
+                    param,
+                    from,
+                    to,
+                    steps,
+                    continuation: continuation.into(),
+                    resume,
+                    mle,
+                    waterfall,
+                },
+                s,
+            )
+        }),
         Command::Lyapunov {
             study,
             spectrum,
@@ -412,6 +526,11 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => report(f),
     }
+}
+
+/// The `--shard K/N` of a command, checked (bad input names `--shard` and the form).
+fn parse_shard(text: Option<&str>) -> Result<Option<runner::Shard>, RunError> {
+    text.map(runner::Shard::parse).transpose()
 }
 
 /// Prints a failure and returns its exit code (2 bad input, 1 computation).

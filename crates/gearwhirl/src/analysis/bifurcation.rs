@@ -431,7 +431,35 @@ where
     S: DynamicalSystem<N> + Sync,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
+    run_sweep_subset::<S, B, N, N2>(parameter, values, None, build, settings, opts)
+}
+
+/// [`run_sweep`] restricted to the value indices `only` (ascending, each `< values.len()`):
+/// the points of one shard of a sharded sweep. Every point is computed exactly as in the
+/// whole sweep (a fresh-start point depends only on its own value), so the union of the
+/// shards' points is the whole sweep bit for bit. `values` stays the full list (the
+/// diagram's `values`), `points` holds only the subset, in the order of `only`. A
+/// continuation branch is serial (each point starts from the previous one), so a subset is
+/// refused there: `only` must be `None` unless `opts.continuation` is
+/// [`Continuation::None`] (panics otherwise; the runner refuses `--shard` with continuation
+/// before computing).
+pub fn run_sweep_subset<S, B, const N: usize, const N2: usize>(
+    parameter: &str,
+    values: &[f64],
+    only: Option<&[usize]>,
+    build: B,
+    settings: &ResponseSettings,
+    opts: &SweepOptions<'_>,
+) -> BifurcationDiagram
+where
+    S: DynamicalSystem<N> + Sync,
+    B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
+{
     use rayon::prelude::*;
+    assert!(
+        only.is_none() || opts.continuation == Continuation::None,
+        "run_sweep_subset: a subset of a continuation branch is not defined"
+    );
     const { assert!(N2 == 2 * N, "run_sweep: N2 must be 2N") };
     let mle = opts.mle.as_ref();
     let tol = opts.reliability_tolerance;
@@ -504,10 +532,18 @@ where
     };
     let points = match opts.continuation {
         Continuation::None => {
+            let all: Vec<usize>;
+            let indices = match only {
+                Some(only) => only,
+                None => {
+                    all = (0..values.len()).collect();
+                    &all
+                }
+            };
             if opts.parallel {
-                (0..values.len()).into_par_iter().map(fresh).collect()
+                indices.par_iter().map(|&i| fresh(i)).collect()
             } else {
-                (0..values.len()).map(fresh).collect()
+                indices.iter().map(|&i| fresh(i)).collect()
             }
         }
         Continuation::Forward => chain(Branch::Forward),

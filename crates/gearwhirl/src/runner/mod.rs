@@ -58,8 +58,11 @@ pub mod reference;
 pub mod report;
 pub mod rotor;
 pub mod series;
+pub mod shard;
+pub mod slurm;
 
 pub use crate::analysis::bifurcation::Continuation;
+pub use shard::{merge, Shard};
 
 /// A failure of a command: bad input (the message names the field and the allowed range;
 /// nothing has been written) or a failed computation (diverged, could not write, ...).
@@ -335,6 +338,75 @@ pub fn run(req: &Request, resume: bool) -> Result<RunSummary, RunError> {
 pub fn map(req: &Request, resume: bool) -> Result<RunSummary, RunError> {
     select(req, "map", ROTOR)?;
     rotor::map(req, resume)
+}
+
+/// `--shard K/N` for a family whose sweeps keep no point store (refused before computing).
+fn refuse_shard(preset: &str) -> RunError {
+    RunError::Input(format!(
+        "--shard is available for the water-gear-rotor family only: the sweeps of preset \
+         `{preset}` keep no point store to shard and merge; run without --shard"
+    ))
+}
+
+/// [`run`] with `--shard K/N`: `Some(shard)` computes only the shard's points of every
+/// fresh-start sweep and map and writes `OUT/shard-K-of-N.json` (no figures, no manifest;
+/// see [`shard`](mod@shard)); `None` is [`run`].
+pub fn run_sharded(
+    req: &Request,
+    resume: bool,
+    shard: Option<Shard>,
+) -> Result<RunSummary, RunError> {
+    let Some(shard) = shard else {
+        return run(req, resume);
+    };
+    let info = select(req, "run", ROTOR)?;
+    match info.family {
+        FamilyKind::WaterGearRotor => {
+            rotor::run_mode(req, resume, shard::SweepMode::Shard(shard))
+        }
+        _ => Err(refuse_shard(info.name)),
+    }
+}
+
+/// [`map`] with `--shard K/N` (see [`run_sharded`]).
+pub fn map_sharded(
+    req: &Request,
+    resume: bool,
+    shard: Option<Shard>,
+) -> Result<RunSummary, RunError> {
+    let Some(shard) = shard else {
+        return map(req, resume);
+    };
+    select(req, "map", ROTOR)?;
+    rotor::map_mode(req, resume, shard::SweepMode::Shard(shard))
+}
+
+/// [`bifurcation`] with `--shard K/N` (see [`run_sharded`]); a continuation sweep is refused
+/// (a branch is serial).
+pub fn bifurcation_sharded(
+    req: &Request,
+    s: &SweepRequest,
+    shard: Option<Shard>,
+) -> Result<(), RunError> {
+    let Some(shard) = shard else {
+        return bifurcation(req, s);
+    };
+    let info = select(req, "bifurcation", ROTOR)?;
+    match info.family {
+        FamilyKind::WaterGearRotor => rotor::bifurcation_mode(
+            req,
+            &s.param,
+            s.from,
+            s.to,
+            s.steps,
+            s.continuation,
+            s.resume,
+            s.mle,
+            s.waterfall.as_deref(),
+            shard::SweepMode::Shard(shard),
+        ),
+        _ => Err(refuse_shard(info.name)),
+    }
 }
 
 /// `gearwhirl bifurcation`: a one-parameter sweep sampled on the family's section.

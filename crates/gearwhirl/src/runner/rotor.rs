@@ -3,8 +3,12 @@
 use super::output::OutDir;
 use super::series::Signal;
 use super::{figures, print_json, report, Request, RunError};
+use super::shard::{
+    canonical_fingerprint, hex, study_fingerprint, write_shard_file, Shard, ShardCommand,
+    ShardFile, ShardSweep, SweepMode, SHARD_FORMAT,
+};
 use crate::analysis::bifurcation::{
-    fingerprint, run_sweep, BifurcationDiagram, Continuation, DirectoryStore, PointStore,
+    run_sweep_subset, BifurcationDiagram, Branch, Continuation, DirectoryStore, PointStore,
     SweepOptions, SweepPoint,
 };
 use crate::analysis::classify::{Classification, ClassifySettings, ResponseClass};
@@ -278,7 +282,89 @@ pub(crate) fn write_simulation<M: RotorModel<N>, const N: usize, const N2: usize
     Ok(())
 }
 
-/// Runs a sweep of `param` with the study as base, with progress and optional resume.
+/// The identity of a sweep parameter in a fingerprint (not a `Debug` string).
+fn parameter_key(p: &SweepParameter) -> String {
+    match p {
+        SweepParameter::SpeedRatio => "model.speed_ratio".into(),
+        SweepParameter::DampingRatio(c) => format!("damping_ratio.{c}"),
+        SweepParameter::Path(path) => path.clone(),
+    }
+}
+
+/// The point fingerprint of a sweep: the study (canonical JSON of its raw form, so the key
+/// order and whitespace of its file do not matter), the program version and point format, and
+/// the sweep definition ([`canonical_fingerprint`]). A resumed sweep or a merge reuses a
+/// saved point only when its fingerprint is this one.
+pub(crate) fn sweep_fingerprint(study: &Study, definition: &Value) -> u64 {
+    canonical_fingerprint("sweep", &study.raw, definition)
+}
+
+/// The definition of a one-parameter sweep in its fingerprint.
+fn bifurcation_definition(
+    param: &SweepParameter,
+    values: &[f64],
+    continuation: Continuation,
+    mle: bool,
+) -> Value {
+    json!({
+        "kind": "bifurcation",
+        "parameter": parameter_key(param),
+        "values": values,
+        "continuation": continuation,
+        "mle": mle,
+    })
+}
+
+/// The definition of a two-parameter map in its fingerprint.
+fn map_definition(
+    x: &(SweepParameter, Vec<f64>),
+    y: &(SweepParameter, Vec<f64>),
+    mle: bool,
+) -> Value {
+    json!({
+        "kind": "map",
+        "x": parameter_key(&x.0),
+        "x_values": x.1,
+        "y": parameter_key(&y.0),
+        "y_values": y.1,
+        "mle": mle,
+    })
+}
+
+/// In a merge every point must already be in the store with the sweep's fingerprint and its
+/// value: a missing one is an error, never a recomputation.
+fn check_merged(
+    store: Option<&dyn PointStore>,
+    values: &[f64],
+    continuation: Continuation,
+    fp: u64,
+) -> Result<(), RunError> {
+    let branches: &[Branch] = match continuation {
+        Continuation::None => &[Branch::Fresh],
+        Continuation::Forward => &[Branch::Forward],
+        Continuation::Backward => &[Branch::Backward],
+        Continuation::Both => &[Branch::Forward, Branch::Backward],
+    };
+    for &b in branches {
+        for (i, v) in values.iter().enumerate() {
+            let found = store
+                .and_then(|s| s.load(b, i))
+                .is_some_and(|p| p.fingerprint == fp && p.value.to_bits() == v.to_bits());
+            if !found {
+                return Err(RunError::Compute(format!(
+                    "merge: point {i} ({} branch) is not among the shards' points with this                      study's fingerprint {} (the shards were computed by another version or                      study); nothing recomputed",
+                    b.name(),
+                    hex(fp)
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Runs a sweep of `param` with the study as base, with progress and optional resume: the
+/// whole sweep, one shard's points, or (merge) none, every point read from the store. Returns
+/// the diagram and the sweep's point fingerprint.
 fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
     study: &Study,
     param: &SweepParameter,
@@ -286,13 +372,24 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
     continuation: Continuation,
     store: Option<&dyn PointStore>,
     mle: bool,
-) -> BifurcationDiagram {
+    mode: SweepMode,
+) -> Result<(BifurcationDiagram, u64), RunError> {
+    // Everything that determines a point: the study (with its --sets) and the sweep.
+    let fp = sweep_fingerprint(
+        study,
+        &bifurcation_definition(param, values, continuation, mle),
+    );
+    if mode == SweepMode::Merge {
+        check_merged(store, values, continuation, fp)?;
+    }
+    let only = mode.shard().map(|s| s.indices(values.len()));
     let branches = if continuation == Continuation::Both {
         2
     } else {
         1
     };
-    let bar = report::bar((values.len() * branches) as u64, "sweep");
+    let count = only.as_ref().map_or(values.len(), Vec::len);
+    let bar = report::bar((count * branches) as u64, "sweep");
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study.at(param, v).map_err(|e| e.to_string())?;
@@ -304,17 +401,19 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
         progress: &tick,
         reliability_tolerance: study.tolerance,
         parallel: true,
-        // Everything that determines a point: the study (with its --sets) and the parameter.
-        fingerprint: fingerprint(&format!(
-            "{POINT_FORMAT}|{:?}|{}|mle={mle}",
-            study.raw,
-            param.short()
-        )),
+        fingerprint: fp,
         mle: mle.then(|| mle_settings(study)),
     };
-    let d = run_sweep::<_, _, N, N2>(&param.short(), values, build, &study.response, &opts);
+    let d = run_sweep_subset::<_, _, N, N2>(
+        &param.short(),
+        values,
+        only.as_deref(),
+        build,
+        &study.response,
+        &opts,
+    );
     bar.finish_and_clear();
-    d
+    Ok((d, fp))
 }
 
 /// Benettin settings of a sweep's per-point exponent (`integration.lyapunov_*` keys):
@@ -325,7 +424,10 @@ pub(crate) fn mle_settings(study: &Study) -> crate::analysis::lyapunov::Benettin
 
 /// Program version and sweep-point format in every fingerprint: a resumed sweep never reuses
 /// points saved by another version (whose exponent or fields may differ).
-const POINT_FORMAT: &str = concat!("gearwhirl ", env!("CARGO_PKG_VERSION"), " point format 2");
+/// Format 3: the fingerprint hashes the canonical JSON of the study and of the sweep
+/// definition (format 2 hashed a `Debug` string).
+pub(crate) const POINT_FORMAT: &str =
+    concat!("gearwhirl ", env!("CARGO_PKG_VERSION"), " point format 3");
 
 /// The classification of a sweep point from its section (x_b, x_r, x_g), its run's error
 /// estimate and its exponent with the exponent's spread.
@@ -370,21 +472,26 @@ fn check_grid(
     Ok(())
 }
 
-/// A two-parameter map: every cell is a fresh-start point of a sweep over the cell index
-/// (parallel, resumable, identical bit for bit on any thread count), classified by its section
-/// and exponent.
-fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
-    out: &mut OutDir,
-    name: &str,
+/// The cells of a two-parameter map: every cell is a fresh-start point of a sweep over the
+/// cell index (parallel, resumable, identical bit for bit on any thread count): all of them,
+/// one shard's, or (merge) none, every cell read from the store. Returns the points and the
+/// map's point fingerprint.
+fn map_points<M: RotorModel<N>, const N: usize, const N2: usize>(
     study: &Study,
     x: &(SweepParameter, Vec<f64>),
     y: &(SweepParameter, Vec<f64>),
     mle: bool,
     store: &DirectoryStore,
-) -> Result<Value, RunError> {
+    mode: SweepMode,
+) -> Result<(BifurcationDiagram, u64), RunError> {
     let cells = x.1.len() * y.1.len();
     let index: Vec<f64> = (0..cells).map(|k| k as f64).collect();
-    let bar = report::bar(cells as u64, "map");
+    let fp = sweep_fingerprint(study, &map_definition(x, y, mle));
+    if mode == SweepMode::Merge {
+        check_merged(Some(store), &index, Continuation::None, fp)?;
+    }
+    let only = mode.shard().map(|s| s.indices(cells));
+    let bar = report::bar(only.as_ref().map_or(cells, Vec::len) as u64, "map");
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
         let s = study_at_cell(study, x, y, v as usize)?;
@@ -396,14 +503,32 @@ fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
         progress: &tick,
         reliability_tolerance: study.tolerance,
         parallel: true,
-        fingerprint: fingerprint(&format!(
-            "{POINT_FORMAT}|{:?}|map|{:?}|{:?}|mle={mle}",
-            study.raw, x, y
-        )),
+        fingerprint: fp,
         mle: mle.then(|| mle_settings(study)),
     };
-    let d = run_sweep::<_, _, N, N2>("cell", &index, build, &study.response, &opts);
+    let d = run_sweep_subset::<_, _, N, N2>(
+        "cell",
+        &index,
+        only.as_deref(),
+        build,
+        &study.response,
+        &opts,
+    );
     bar.finish_and_clear();
+    Ok((d, fp))
+}
+
+/// Writes a two-parameter map (its cells classified by section and exponent): CSV, figure;
+/// returns its JSON summary.
+fn write_map<M: RotorModel<N>, const N: usize, const N2: usize>(
+    out: &mut OutDir,
+    name: &str,
+    study: &Study,
+    x: &(SweepParameter, Vec<f64>),
+    y: &(SweepParameter, Vec<f64>),
+    d: &BifurcationDiagram,
+) -> Result<Value, RunError> {
+    let cells = x.1.len() * y.1.len();
     let mut rows = Vec::with_capacity(cells);
     let mut lines = vec![format!(
         "{},{},status,class,mle_per_tau,mle_standard_error,mle_status",
@@ -461,6 +586,15 @@ fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
 
 /// `gearwhirl map STUDY.toml`: runs the study's `map` analyses.
 pub fn map(args: &Request, resume: bool) -> Result<super::RunSummary, RunError> {
+    map_mode(args, resume, SweepMode::Whole)
+}
+
+/// [`map`] as a whole run, one shard or a merge.
+pub(crate) fn map_mode(
+    args: &Request,
+    resume: bool,
+    mode: SweepMode,
+) -> Result<super::RunSummary, RunError> {
     if args.study.is_none() {
         return Err(RunError::Input(
             "`map` needs a study file with a [[analysis]] of kind \"map\"".into(),
@@ -479,7 +613,7 @@ pub fn map(args: &Request, resume: bool) -> Result<super::RunSummary, RunError> 
             "the study lists no [[analysis]] of kind \"map\"".into(),
         ));
     }
-    with_model!(study, run_with(args, &study, &text, resume, true))
+    with_model!(study, run_with(args, &study, &text, resume, true, mode))
 }
 
 /// The model of a (validated) study and its initial state, as a sweep's `build` wants them.
@@ -854,27 +988,134 @@ pub fn bifurcation(
     mle: bool,
     waterfall: Option<&str>,
 ) -> Result<(), RunError> {
+    bifurcation_mode(
+        args,
+        param,
+        from,
+        to,
+        steps,
+        continuation,
+        resume,
+        mle,
+        waterfall,
+        SweepMode::Whole,
+    )
+}
+
+/// The refusal of `--shard` for a continuation sweep (a branch is serial).
+fn refuse_shard_of_continuation(what: &str, continuation: Continuation) -> RunError {
+    RunError::Input(format!(
+        "--shard: {what} uses continuation = \"{}\"; a continuation branch is serial (each point \
+         starts from the previous point's final state), so it cannot be split into shards; use \
+         continuation \"none\" or run it without --shard",
+        serde_json::to_value(continuation)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    ))
+}
+
+/// [`bifurcation`] as a whole run, one shard or a merge.
+pub(crate) fn bifurcation_mode(
+    args: &Request,
+    param: &str,
+    from: f64,
+    to: f64,
+    steps: usize,
+    continuation: Continuation,
+    resume: bool,
+    mle: bool,
+    waterfall: Option<&str>,
+    mode: SweepMode,
+) -> Result<(), RunError> {
+    if mode.shard().is_some() && continuation != Continuation::None {
+        return Err(refuse_shard_of_continuation("the sweep", continuation));
+    }
     let (study, text) = load(args)?;
+    let param_name = param;
     let param = SweepParameter::parse(param)?;
     let values = sweep_values("--", from, to, steps)?;
     check_values(&study, &param, &values)?;
     let c = continuation;
+    let command = ShardCommand::Bifurcation {
+        param: param_name.to_string(),
+        from,
+        to,
+        steps,
+        mle,
+        waterfall: waterfall.map(String::from),
+    };
+    let sweep = (&param, &values[..], c);
     with_model!(
         study,
-        bifurcation_with(args, &study, &text, &param, &values, c, resume, mle, waterfall)
+        bifurcation_with(args, &study, &text, sweep, resume, mle, waterfall, mode, &command)
     )
+}
+
+/// Writes a shard's file (no figures, no manifest) and reports it.
+fn finish_shard(
+    dir: &Path,
+    shard: Shard,
+    study: &Study,
+    text: &str,
+    command: ShardCommand,
+    sweeps: Vec<ShardSweep>,
+    json: bool,
+) -> Result<Value, RunError> {
+    let points: usize = sweeps.iter().map(|s| s.points.len()).sum();
+    let file = ShardFile {
+        format: SHARD_FORMAT.into(),
+        gearwhirl_version: env!("CARGO_PKG_VERSION").into(),
+        fingerprint: hex(study_fingerprint(&study.raw, &command)),
+        shard: shard.k,
+        shards: shard.n,
+        command,
+        study_toml: text.to_string(),
+        sweeps,
+    };
+    std::fs::create_dir_all(dir)
+        .map_err(|e| RunError::Compute(format!("cannot create {}: {e}", dir.display())))?;
+    let path = write_shard_file(dir, &file)?;
+    let summary = json!({
+        "shard": shard.k,
+        "shards": shard.n,
+        "fingerprint": file.fingerprint,
+        "points": points,
+        "file": path.display().to_string(),
+    });
+    if json {
+        print_json(&summary);
+    }
+    note!(
+        "shard {shard}: {points} points; shard file {} (merge all {} with `gearwhirl merge`)",
+        path.display(),
+        shard.n
+    );
+    Ok(summary)
+}
+
+/// A shard's record of one sweep.
+fn shard_sweep(name: &str, kind: &str, fp: u64, total: usize, d: BifurcationDiagram) -> ShardSweep {
+    ShardSweep {
+        name: name.to_string(),
+        kind: kind.to_string(),
+        fingerprint: hex(fp),
+        total,
+        indices: d.points.iter().map(|p| p.index).collect(),
+        points: d.points,
+    }
 }
 
 fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     args: &Request,
     study: &Study,
     text: &str,
-    param: &SweepParameter,
-    values: &[f64],
-    continuation: Continuation,
+    (param, values, continuation): (&SweepParameter, &[f64], Continuation),
     resume: bool,
     mle: bool,
     waterfall: Option<&str>,
+    mode: SweepMode,
+    command: &ShardCommand,
 ) -> Result<(), RunError> {
     let waterfall = match waterfall {
         Some(w) => Some(state_index::<M, N>("--waterfall", w)?),
@@ -882,7 +1123,6 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     };
     let clock = Instant::now();
     let dir = args.out_or_default("bifurcation");
-    let mut out = OutDir::create(&dir)?;
     let name = format!("bifurcation-{}", param.short());
     let store = store_for(&dir, &name, resume)?;
     note!(
@@ -893,7 +1133,13 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
         values[values.len() - 1]
     );
     warn_if_not_stroboscopic(&study.build::<M, N>()?);
-    let d = sweep::<M, N, N2>(study, param, values, continuation, Some(&store), mle);
+    let (d, fp) = sweep::<M, N, N2>(study, param, values, continuation, Some(&store), mle, mode)?;
+    if let Some(shard) = mode.shard() {
+        let sweeps = vec![shard_sweep(&name, "bifurcation", fp, values.len(), d)];
+        finish_shard(&dir, shard, study, text, command.clone(), sweeps, args.json)?;
+        return Ok(());
+    }
+    let mut out = OutDir::create(&dir)?;
     let signals = indices::<M, N, N2>(&["x_b".into(), "x_g".into(), "x_r".into()]);
     let mut summary = write_bifurcation::<M, N, N2>(&mut out, &name, param, &d, &signals, study)?;
     if let Some(w) = waterfall {
@@ -937,6 +1183,22 @@ fn bifurcation_with<M: RotorModel<N>, const N: usize, const N2: usize>(
 
 /// `gearwhirl run`.
 pub fn run(args: &Request, resume: bool) -> Result<super::RunSummary, RunError> {
+    run_mode(args, resume, SweepMode::Whole)
+}
+
+/// [`run`] as a whole run, one shard or a merge.
+pub(crate) fn run_mode(
+    args: &Request,
+    resume: bool,
+    mode: SweepMode,
+) -> Result<super::RunSummary, RunError> {
+    let (study, text) = check_run(args, mode.shard().is_some())?;
+    with_model!(study, run_with(args, &study, &text, resume, false, mode))
+}
+
+/// Loads a `run` study and validates every analysis before any computation; with `sharded`,
+/// also refuses continuation sweeps (a branch is serial).
+fn check_run(args: &Request, sharded: bool) -> Result<(Study, String), RunError> {
     if args.study.is_none() {
         return Err(RunError::Input("`run` needs a study file".into()));
     }
@@ -956,8 +1218,33 @@ pub fn run(args: &Request, resume: bool) -> Result<super::RunSummary, RunError> 
             Analysis::Simulate { .. } | Analysis::Section { .. } | Analysis::Diagnostics { .. } => {
             }
         }
+        if let Analysis::Bifurcation {
+            name, continuation, ..
+        } = a
+        {
+            if sharded && *continuation != Continuation::None {
+                return Err(refuse_shard_of_continuation(
+                    &format!("analysis `{name}`"),
+                    *continuation,
+                ));
+            }
+        }
     }
-    with_model!(study, run_with(args, &study, &text, resume, false))
+    Ok((study, text))
+}
+
+/// Checks that `gearwhirl run --shard` would accept the study (for `gearwhirl slurm`, before
+/// anything is submitted): a water-gear-rotor study file whose analyses are valid and whose
+/// sweeps start fresh.
+pub(crate) fn check_shardable(args: &Request) -> Result<(), RunError> {
+    let info = super::select(args, "run", super::ROTOR)?;
+    if info.family != crate::family::FamilyKind::WaterGearRotor {
+        return Err(RunError::Input(format!(
+            "--shard is available for the water-gear-rotor family only, not preset `{}`",
+            info.name
+        )));
+    }
+    check_run(args, true).map(|_| ())
 }
 
 fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
@@ -966,10 +1253,14 @@ fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
     text: &str,
     resume: bool,
     maps_only: bool,
+    mode: SweepMode,
 ) -> Result<super::RunSummary, RunError> {
     let clock = Instant::now();
     warn_if_not_stroboscopic(&study.build::<M, N>()?);
     let dir = args.out_or_default("run");
+    if let Some(shard) = mode.shard() {
+        return run_shard::<M, N, N2>(args, study, text, resume, maps_only, shard, &dir, clock);
+    }
     let mut out = OutDir::create(&dir)?;
     let mut results = Vec::new();
     for a in &study.analyses {
@@ -986,9 +1277,8 @@ fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
                     y.1.len()
                 );
                 let store = store_for(&dir, name, resume)?;
-                results.push(map_grid::<M, N, N2>(
-                    &mut out, name, study, x, y, *mle, &store,
-                )?);
+                let (d, _) = map_points::<M, N, N2>(study, x, y, *mle, &store, mode)?;
+                results.push(write_map::<M, N, N2>(&mut out, name, study, x, y, &d)?);
             }
             Analysis::Bifurcation {
                 name,
@@ -1001,7 +1291,15 @@ fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
             } => {
                 note!("{name}: {} over {} values", param.label(), values.len());
                 let store = store_for(&dir, name, resume)?;
-                let d = sweep::<M, N, N2>(study, param, values, *continuation, Some(&store), *mle);
+                let (d, _) = sweep::<M, N, N2>(
+                    study,
+                    param,
+                    values,
+                    *continuation,
+                    Some(&store),
+                    *mle,
+                    mode,
+                )?;
                 let signals = indices::<M, N, N2>(signals);
                 let mut summary =
                     write_bifurcation::<M, N, N2>(&mut out, name, param, &d, &signals, study)?;
@@ -1112,6 +1410,82 @@ fn run_with<M: RotorModel<N>, const N: usize, const N2: usize>(
         results,
         wall_seconds,
     })
+}
+
+/// One shard of `run` (or `map`): only this shard's points of every sweep and map, then the
+/// shard file. The other analyses (orbits, sections, diagnostics, simulations) are left to the
+/// merge, which runs them as a single-machine run does.
+fn run_shard<M: RotorModel<N>, const N: usize, const N2: usize>(
+    args: &Request,
+    study: &Study,
+    text: &str,
+    resume: bool,
+    maps_only: bool,
+    shard: Shard,
+    dir: &Path,
+    clock: Instant,
+) -> Result<super::RunSummary, RunError> {
+    let mode = SweepMode::Shard(shard);
+    let mut sweeps = Vec::new();
+    for a in &study.analyses {
+        match a {
+            Analysis::Map { name, x, y, mle } => {
+                note!("{name}: shard {shard} of a {} × {} map", x.1.len(), y.1.len());
+                let store = store_for(dir, name, resume)?;
+                let (d, fp) = map_points::<M, N, N2>(study, x, y, *mle, &store, mode)?;
+                sweeps.push(shard_sweep(name, "map", fp, x.1.len() * y.1.len(), d));
+            }
+            Analysis::Bifurcation {
+                name,
+                param,
+                values,
+                continuation,
+                mle,
+                ..
+            } if !maps_only => {
+                note!("{name}: shard {shard} of {} values", values.len());
+                let store = store_for(dir, name, resume)?;
+                let (d, fp) = sweep::<M, N, N2>(
+                    study,
+                    param,
+                    values,
+                    *continuation,
+                    Some(&store),
+                    *mle,
+                    mode,
+                )?;
+                sweeps.push(shard_sweep(name, "bifurcation", fp, values.len(), d));
+            }
+            _ if maps_only => {}
+            other => note!(
+                "{}: not a sweep; computed by `gearwhirl merge`",
+                analysis_name(other)
+            ),
+        }
+    }
+    let command = if maps_only {
+        ShardCommand::Map
+    } else {
+        ShardCommand::Run
+    };
+    let summary = finish_shard(dir, shard, study, text, command, sweeps, args.json)?;
+    Ok(super::RunSummary {
+        out: dir.to_path_buf(),
+        results: summary,
+        wall_seconds: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// The `name` of an analysis.
+fn analysis_name(a: &Analysis) -> &str {
+    match a {
+        Analysis::Map { name, .. }
+        | Analysis::Bifurcation { name, .. }
+        | Analysis::Orbits { name, .. }
+        | Analysis::Section { name, .. }
+        | Analysis::Diagnostics { name, .. }
+        | Analysis::Simulate { name, .. } => name,
+    }
 }
 
 /// A hyperplane Poincaré section by DOPRI5 at the study's operating point.
