@@ -645,6 +645,44 @@ mod tests {
         }
     }
 
+    /// Shards: the subsets i mod 3 = k of a fresh-start sweep hold exactly their indices, and
+    /// their union is the whole sweep bit for bit (each point depends only on its value).
+    #[test]
+    fn subsets_of_a_fresh_sweep_union_to_the_whole_sweep() {
+        let whole = sweep(Continuation::None, true, None);
+        let values = linspace(0.3, 2.5, 8);
+        let opts = SweepOptions {
+            continuation: Continuation::None,
+            store: None,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: true,
+            fingerprint: 1,
+            mle: None,
+        };
+        let mut merged: Vec<Option<SweepPoint>> = vec![None; values.len()];
+        for k in 0..3 {
+            let only: Vec<usize> = (k..values.len()).step_by(3).collect();
+            let d = run_sweep_subset::<_, _, STATES, { 2 * STATES }>(
+                "s",
+                &values,
+                Some(&only),
+                build,
+                &settings(),
+                &opts,
+            );
+            let got: Vec<usize> = d.points.iter().map(|p| p.index).collect();
+            assert_eq!(got, only);
+            for p in d.points {
+                let i = p.index;
+                assert!(merged[i].replace(p).is_none());
+            }
+        }
+        for (p, q) in whole.points.iter().zip(&merged) {
+            assert!(p.same_result(q.as_ref().expect("covered")));
+        }
+    }
+
     /// Continuation: the forward branch's point k starts from point k−1's final state, so its
     /// first point equals the fresh run and the others generally differ; the backward branch
     /// visits values in decreasing order. Both branches hold every value.

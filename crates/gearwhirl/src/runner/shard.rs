@@ -484,6 +484,36 @@ mod tests {
         assert!(Shard { k: 3, n: 5 }.indices(2).is_empty());
     }
 
+    /// The sweep and study fingerprints hash the parsed study: two study files that differ
+    /// only in key order, table order and whitespace give one fingerprint; a changed value, a
+    /// changed sweep definition or another command gives another.
+    #[test]
+    fn fingerprints_ignore_layout_and_see_values() {
+        use crate::config::RawStudy;
+        let a = "preset = \"water-gear-rotor\"\n[integration]\ntransient_revolutions = 10\n\
+                 recorded_revolutions = 5\n[parameters]\nrotor_mass_kg = 30.0\n";
+        let b = "  preset='water-gear-rotor'  # comment\n[parameters]\n  rotor_mass_kg   =   30.0\n\n\
+                 [integration]\nrecorded_revolutions=5\ntransient_revolutions=10\n";
+        let c = a.replace("30.0", "30.5");
+        let study = |t: &str| RawStudy::from_toml(t, "test").unwrap().validate().unwrap();
+        let def = serde_json::json!({"kind": "bifurcation", "values": [0.5, 1.0]});
+        let fp = |t: &str| crate::runner::rotor::sweep_fingerprint(&study(t), &def);
+        assert_eq!(fp(a), fp(b));
+        assert_ne!(fp(a), fp(&c));
+        let other = serde_json::json!({"kind": "bifurcation", "values": [0.5, 1.25]});
+        assert_ne!(
+            fp(a),
+            crate::runner::rotor::sweep_fingerprint(&study(a), &other)
+        );
+        let run = |t: &str| study_fingerprint(&study(t).raw, &ShardCommand::Run);
+        assert_eq!(run(a), run(b));
+        assert_ne!(run(a), run(&c));
+        assert_ne!(
+            run(a),
+            study_fingerprint(&study(a).raw, &ShardCommand::Map)
+        );
+    }
+
     /// Canonical JSON sorts keys at every level.
     #[test]
     fn canonical_json_sorts_keys() {
