@@ -71,6 +71,7 @@ TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/backfill
+SchedulerParameters=${SCHEDULER_PARAMETERS:-batch_sched_delay=0,sched_min_interval=0}
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
@@ -142,6 +143,11 @@ MERGE_JOB=$(echo "$SUBMIT" | sed -E 's/.*"merge_job":([0-9]+).*/\1/')
 ARRAY_JOB=$(echo "$SUBMIT" | sed -E 's/.*"array_job":([0-9]+).*/\1/')
 while squeue -h -j "$ARRAY_JOB,$MERGE_JOB" 2>/dev/null | grep -q .; do sleep 0.5; done
 SHARDED=$(since "$T")
+echo "job timeline (submitted at $(date -d @"${T%.*}" +%T)):"
+for j in "$ARRAY_JOB" "$MERGE_JOB"; do
+  scontrol -o show job "$j" 2>/dev/null | grep -oE '(^| )(JobId|StartTime|EndTime)=[^ ]*' \
+    | paste -d' ' - - - || true
+done
 STATE_OF_MERGE=$(scontrol show job "$MERGE_JOB" 2>/dev/null | grep -o 'JobState=[A-Z_]*' || true)
 echo "sharded SLURM run ($SHARDS tasks + merge): $SHARDED s (merge job $MERGE_JOB ${STATE_OF_MERGE:-})"
 if [ ! -f "$WORK/cluster/result/manifest.json" ]; then

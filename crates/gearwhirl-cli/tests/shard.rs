@@ -225,7 +225,11 @@ fn merge_refuses_missing_duplicate_and_foreign_shards() {
     for k in 1..=3 {
         sweep(&dir.join(format!("a{k}")), &format!("{k}/3"), &[]);
     }
-    sweep(&dir.join("other"), "2/3", &["--set", "parameters.rotor_mass_kg=33"]);
+    sweep(
+        &dir.join("other"),
+        "2/3",
+        &["--set", "parameters.rotor_mass_kg=33"],
+    );
     sweep(&dir.join("n2"), "2/2", &[]);
     let merged = dir.join("merged");
     let cases: Vec<(Vec<PathBuf>, &str)> = vec![
@@ -239,10 +243,7 @@ fn merge_refuses_missing_duplicate_and_foreign_shards() {
             vec![f("a1", 1, 3), f("other", 2, 3), f("a3", 3, 3)],
             "another study",
         ),
-        (
-            vec![f("a1", 1, 3), f("n2", 2, 2), f("a3", 3, 3)],
-            "one N",
-        ),
+        (vec![f("a1", 1, 3), f("n2", 2, 2), f("a3", 3, 3)], "one N"),
     ];
     for (shards, needle) in cases {
         let mut a = vec!["merge".to_string()];
@@ -300,12 +301,22 @@ fn bad_shard_values_and_continuation_are_refused() {
             let o = run(&a);
             let err = String::from_utf8_lossy(&o.stderr);
             assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
-            assert!(err.contains("--shard") && err.contains("K/N"), "{a:?}: {err}");
+            assert!(
+                err.contains("--shard") && err.contains("K/N"),
+                "{a:?}: {err}"
+            );
             assert!(!out.exists(), "{a:?}: nothing written");
         }
     }
     let mut a = bif.to_vec();
-    a.extend(["--continuation", "forward", "--shard", "1/2", "--out", s(&out)]);
+    a.extend([
+        "--continuation",
+        "forward",
+        "--shard",
+        "1/2",
+        "--out",
+        s(&out),
+    ]);
     let o = run(&a);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
@@ -321,7 +332,10 @@ fn bad_shard_values_and_continuation_are_refused() {
     let o = run(&["run", s(&cont), "--shard", "1/2", "--out", s(&out)]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("analysis `up`") && err.contains("serial"), "{err}");
+    assert!(
+        err.contains("analysis `up`") && err.contains("serial"),
+        "{err}"
+    );
     let o = run(&[
         "bifurcation",
         "--preset",
@@ -339,7 +353,10 @@ fn bad_shard_values_and_continuation_are_refused() {
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("--shard") && err.contains("water-gear-rotor"), "{err}");
+    assert!(
+        err.contains("--shard") && err.contains("water-gear-rotor"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -382,7 +399,11 @@ fn resume_on_a_shard_computes_only_its_missing_points() {
     std::fs::remove_file(out.join("shard-2-of-3.json")).unwrap();
     args.push("--resume");
     ok(&args);
-    assert_eq!(read(names[1]), kept, "the saved point is reused, not recomputed");
+    assert_eq!(
+        read(names[1]),
+        kept,
+        "the saved point is reused, not recomputed"
+    );
     assert!(points.join(names[0]).exists() && points.join(names[2]).exists());
     let mut after: Value =
         serde_json::from_slice(&std::fs::read(out.join("shard-2-of-3.json")).unwrap()).unwrap();

@@ -361,9 +361,7 @@ pub fn run_sharded(
     };
     let info = select(req, "run", ROTOR)?;
     match info.family {
-        FamilyKind::WaterGearRotor => {
-            rotor::run_mode(req, resume, shard::SweepMode::Shard(shard))
-        }
+        FamilyKind::WaterGearRotor => rotor::run_mode(req, resume, shard::SweepMode::Shard(shard)),
         _ => Err(refuse_shard(info.name)),
     }
 }

@@ -2,11 +2,11 @@
 
 use super::output::OutDir;
 use super::series::Signal;
-use super::{figures, print_json, report, Request, RunError};
 use super::shard::{
     canonical_fingerprint, hex, study_fingerprint, write_shard_file, Shard, ShardCommand,
     ShardFile, ShardSweep, SweepMode, SHARD_FORMAT,
 };
+use super::{figures, print_json, report, Request, RunError};
 use crate::analysis::bifurcation::{
     run_sweep_subset, BifurcationDiagram, Branch, Continuation, DirectoryStore, PointStore,
     SweepOptions, SweepPoint,
@@ -1430,7 +1430,11 @@ fn run_shard<M: RotorModel<N>, const N: usize, const N2: usize>(
     for a in &study.analyses {
         match a {
             Analysis::Map { name, x, y, mle } => {
-                note!("{name}: shard {shard} of a {} × {} map", x.1.len(), y.1.len());
+                note!(
+                    "{name}: shard {shard} of a {} × {} map",
+                    x.1.len(),
+                    y.1.len()
+                );
                 let store = store_for(dir, name, resume)?;
                 let (d, fp) = map_points::<M, N, N2>(study, x, y, *mle, &store, mode)?;
                 sweeps.push(shard_sweep(name, "map", fp, x.1.len() * y.1.len(), d));

@@ -245,9 +245,8 @@ pub(crate) fn write_shard_file(dir: &Path, file: &ShardFile) -> Result<PathBuf, 
 
 /// Reads a shard file; an unreadable or malformed file is bad input naming it.
 pub fn read_shard_file(path: &Path) -> Result<ShardFile, RunError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        RunError::Input(format!("cannot read shard file {}: {e}", path.display()))
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| RunError::Input(format!("cannot read shard file {}: {e}", path.display())))?;
     let file: ShardFile = serde_json::from_str(&text).map_err(|e| {
         RunError::Input(format!(
             "{} is not a gearwhirl shard file: {e}",
@@ -328,9 +327,7 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
         let mut covered = vec![0usize; sweep.total];
         for (path, s) in shards {
             let Some(own) = s.sweeps.get(j).filter(|w| {
-                w.name == sweep.name
-                    && w.fingerprint == sweep.fingerprint
-                    && w.total == sweep.total
+                w.name == sweep.name && w.fingerprint == sweep.fingerprint && w.total == sweep.total
             }) else {
                 return bad(format!(
                     "{}: its sweeps differ from {}'s (sweep `{}`)",
@@ -367,7 +364,10 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
             ));
         }
     }
-    if shards.iter().any(|(_, s)| s.sweeps.len() != first.sweeps.len()) {
+    if shards
+        .iter()
+        .any(|(_, s)| s.sweeps.len() != first.sweeps.len())
+    {
         return bad("the shards list different numbers of sweeps".into());
     }
     Ok(())
@@ -441,12 +441,8 @@ pub fn merge(files: &[PathBuf], out: &Path, json: bool) -> Result<(), RunError> 
                 waterfall.as_deref(),
                 SweepMode::Merge,
             ),
-            ShardCommand::Run => {
-                super::rotor::run_mode(&req, true, SweepMode::Merge).map(|_| ())
-            }
-            ShardCommand::Map => {
-                super::rotor::map_mode(&req, true, SweepMode::Merge).map(|_| ())
-            }
+            ShardCommand::Run => super::rotor::run_mode(&req, true, SweepMode::Merge).map(|_| ()),
+            ShardCommand::Map => super::rotor::map_mode(&req, true, SweepMode::Merge).map(|_| ()),
         }
     })();
     let _ = std::fs::remove_file(&study);
@@ -492,7 +488,8 @@ mod tests {
         use crate::config::RawStudy;
         let a = "preset = \"water-gear-rotor\"\n[integration]\ntransient_revolutions = 10\n\
                  recorded_revolutions = 5\n[parameters]\nrotor_mass_kg = 30.0\n";
-        let b = "  preset='water-gear-rotor'  # comment\n[parameters]\n  rotor_mass_kg   =   30.0\n\n\
+        let b =
+            "  preset='water-gear-rotor'  # comment\n[parameters]\n  rotor_mass_kg   =   30.0\n\n\
                  [integration]\nrecorded_revolutions=5\ntransient_revolutions=10\n";
         let c = a.replace("30.0", "30.5");
         let study = |t: &str| RawStudy::from_toml(t, "test").unwrap().validate().unwrap();
@@ -508,10 +505,7 @@ mod tests {
         let run = |t: &str| study_fingerprint(&study(t).raw, &ShardCommand::Run);
         assert_eq!(run(a), run(b));
         assert_ne!(run(a), run(&c));
-        assert_ne!(
-            run(a),
-            study_fingerprint(&study(a).raw, &ShardCommand::Map)
-        );
+        assert_ne!(run(a), study_fingerprint(&study(a).raw, &ShardCommand::Map));
     }
 
     /// Canonical JSON sorts keys at every level.

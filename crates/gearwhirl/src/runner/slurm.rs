@@ -113,7 +113,10 @@ pub fn scripts(r: &SlurmRequest) -> Result<SlurmScripts, RunError> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "study".into())
-        .replace(|ch: char| !ch.is_ascii_alphanumeric() && ch != '-' && ch != '_', "_");
+        .replace(
+            |ch: char| !ch.is_ascii_alphanumeric() && ch != '-' && ch != '_',
+            "_",
+        );
     let header = |name: &str| {
         let mut h = format!("#!/bin/bash\n#SBATCH --job-name=gearwhirl-{stem}{name}\n");
         if let Some(p) = &r.partition {
@@ -223,7 +226,10 @@ pub fn slurm(r: &SlurmRequest) -> Result<(), RunError> {
             &format!("--dependency=afterok:{a}"),
             &merge.display().to_string(),
         ])?;
-        note!("submitted array job {a} ({} tasks) and merge job {m}", r.shards);
+        note!(
+            "submitted array job {a} ({} tasks) and merge job {m}",
+            r.shards
+        );
         summary["array_job"] = json!(a);
         summary["merge_job"] = json!(m);
     } else {
