@@ -226,7 +226,7 @@ pub fn canonical_fingerprint<T: Serialize>(
 }
 
 /// The study fingerprint of a shard file: the study and the command.
-pub(crate) fn study_fingerprint<T: Serialize>(study: &T, command: &ShardCommand) -> u64 {
+pub fn study_fingerprint<T: Serialize>(study: &T, command: &ShardCommand) -> u64 {
     let command = serde_json::to_value(command).expect("serialisable");
     canonical_fingerprint("study", study, &command)
 }

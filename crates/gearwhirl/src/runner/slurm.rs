@@ -298,7 +298,8 @@ mod tests {
     /// Bad counts, times, partitions and output folders are refused naming the option.
     #[test]
     fn bad_requests_are_refused() {
-        let cases: [(fn(&mut SlurmRequest), &str); 5] = [
+        type Edit = fn(&mut SlurmRequest);
+        let cases: [(Edit, &str); 5] = [
             (|r| r.shards = 0, "--shards"),
             (|r| r.cpus_per_task = 0, "--cpus-per-task"),
             (|r| r.time = Some("ninety".into()), "--time"),
