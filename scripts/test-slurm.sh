@@ -37,6 +37,10 @@ if [ "${SKIP_INSTALL:-0}" != 1 ]; then
   apt-get install -y -qq slurm-wlm munge bc >/dev/null
 fi
 
+if pgrep -x slurmctld >/dev/null || pgrep -x slurmd >/dev/null; then
+  echo "a slurmctld or slurmd is already running: stop it first (this script starts its own)" >&2
+  exit 1
+fi
 rm -rf "$WORK"
 mkdir -p "$STATE"/{ctld,slurmd} "$WORK"
 
@@ -91,9 +95,13 @@ export SLURM_CONF=$CONF
 CTLD_PID=
 SLURMD_PID=
 stop() {
-  [ -n "$SLURMD_PID" ] && kill "$SLURMD_PID" 2>/dev/null || true
-  [ -n "$CTLD_PID" ] && kill "$CTLD_PID" 2>/dev/null || true
-  [ -n "$MUNGE_PID" ] && kill "$MUNGE_PID" 2>/dev/null || true
+  # The daemons this script started, by their pid files' ids; wait until they are gone.
+  for pid in $SLURMD_PID $CTLD_PID $MUNGE_PID; do
+    kill "$pid" 2>/dev/null || true
+  done
+  for pid in $SLURMD_PID $CTLD_PID $MUNGE_PID; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+  done
 }
 trap stop EXIT
 T_START=$(date +%s.%N)
@@ -102,10 +110,10 @@ sleep 1
 CTLD_PID=$(cat "$STATE/slurmctld.pid")
 slurmd -f "$CONF" -N localhost
 for _ in $(seq 60); do
-  SLURMD_PID=$(cat "$STATE/slurmd.pid" 2>/dev/null || true)
-  sinfo -h -N -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)' && break
-  sleep 1
+  [ -s "$STATE/slurmd.pid" ] && sinfo -h -N -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)' && break
+  sleep 0.5
 done
+SLURMD_PID=$(cat "$STATE/slurmd.pid")
 sinfo -N
 echo "daemons up in $(since "$T_START") s"
 
