@@ -5,8 +5,8 @@
 # result with an unsharded run byte for byte on every data and figure file, prints the
 # timings, and stops the daemons it started.
 #
-#   scripts/test-slurm.sh                       # 120-point speed sweep (about 4 min)
-#   STEPS=12 TRANSIENT=20 RECORDED=5 scripts/test-slurm.sh     # a quick check (about 1 min)
+#   scripts/test-slurm.sh                       # 120-point speed sweep (about 1.5 min)
+#   STEPS=12 TRANSIENT=20 RECORDED=5 scripts/test-slurm.sh     # a quick check (about 10 s)
 #
 # Environment: GEARWHIRL (the binary; default target/release/gearwhirl, built if missing),
 # STEPS (sweep points, 120), TRANSIENT / RECORDED (revolutions per point, 200 / 50),
@@ -29,6 +29,11 @@ since() { echo "$(date +%s.%N) - $1" | bc; }
 
 if [ ! -x "$GEARWHIRL" ]; then
   (cd "$ROOT" && cargo build --release -p gearwhirl-cli)
+fi
+
+if ! "$GEARWHIRL" slurm --help >/dev/null 2>&1; then
+  echo "$GEARWHIRL has no \`slurm\` command: rebuild it (cargo build --release -p gearwhirl-cli) or set GEARWHIRL" >&2
+  exit 1
 fi
 
 if [ "${SKIP_INSTALL:-0}" != 1 ]; then

@@ -323,6 +323,16 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
             missing.join(", ")
         ));
     }
+    if let Some((path, _)) = shards
+        .iter()
+        .find(|(_, s)| s.sweeps.len() != first.sweeps.len())
+    {
+        return bad(format!(
+            "{} lists another number of sweeps than {}",
+            path.display(),
+            first_path.display()
+        ));
+    }
     for (j, sweep) in first.sweeps.iter().enumerate() {
         let mut covered = vec![0usize; sweep.total];
         for (path, s) in shards {
@@ -363,12 +373,6 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
                 sweep.name, covered[i]
             ));
         }
-    }
-    if shards
-        .iter()
-        .any(|(_, s)| s.sweeps.len() != first.sweeps.len())
-    {
-        return bad("the shards list different numbers of sweeps".into());
     }
     Ok(())
 }
