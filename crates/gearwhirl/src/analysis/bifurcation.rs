@@ -431,7 +431,35 @@ where
     S: DynamicalSystem<N> + Sync,
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
+    run_sweep_subset::<S, B, N, N2>(parameter, values, None, build, settings, opts)
+}
+
+/// [`run_sweep`] restricted to the value indices `only` (ascending, each `< values.len()`):
+/// the points of one shard of a sharded sweep. Every point is computed exactly as in the
+/// whole sweep (a fresh-start point depends only on its own value), so the union of the
+/// shards' points is the whole sweep bit for bit. `values` stays the full list (the
+/// diagram's `values`), `points` holds only the subset, in the order of `only`. A
+/// continuation branch is serial (each point starts from the previous one), so a subset is
+/// refused there: `only` must be `None` unless `opts.continuation` is
+/// [`Continuation::None`] (panics otherwise; the runner refuses `--shard` with continuation
+/// before computing).
+pub fn run_sweep_subset<S, B, const N: usize, const N2: usize>(
+    parameter: &str,
+    values: &[f64],
+    only: Option<&[usize]>,
+    build: B,
+    settings: &ResponseSettings,
+    opts: &SweepOptions<'_>,
+) -> BifurcationDiagram
+where
+    S: DynamicalSystem<N> + Sync,
+    B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
+{
     use rayon::prelude::*;
+    assert!(
+        only.is_none() || opts.continuation == Continuation::None,
+        "run_sweep_subset: a subset of a continuation branch is not defined"
+    );
     const { assert!(N2 == 2 * N, "run_sweep: N2 must be 2N") };
     let mle = opts.mle.as_ref();
     let tol = opts.reliability_tolerance;
@@ -504,10 +532,18 @@ where
     };
     let points = match opts.continuation {
         Continuation::None => {
+            let all: Vec<usize>;
+            let indices = match only {
+                Some(only) => only,
+                None => {
+                    all = (0..values.len()).collect();
+                    &all
+                }
+            };
             if opts.parallel {
-                (0..values.len()).into_par_iter().map(fresh).collect()
+                indices.par_iter().map(|&i| fresh(i)).collect()
             } else {
-                (0..values.len()).map(fresh).collect()
+                indices.iter().map(|&i| fresh(i)).collect()
             }
         }
         Continuation::Forward => chain(Branch::Forward),
@@ -606,6 +642,44 @@ mod tests {
             let parallel = pool.install(|| sweep(c, true, None));
             assert!(same(&serial, &parallel), "{c:?}");
             assert_eq!(serial.failures(), 0);
+        }
+    }
+
+    /// Shards: the subsets i mod 3 = k of a fresh-start sweep hold exactly their indices, and
+    /// their union is the whole sweep bit for bit (each point depends only on its value).
+    #[test]
+    fn subsets_of_a_fresh_sweep_union_to_the_whole_sweep() {
+        let whole = sweep(Continuation::None, true, None);
+        let values = linspace(0.3, 2.5, 8);
+        let opts = SweepOptions {
+            continuation: Continuation::None,
+            store: None,
+            progress: &|_| {},
+            reliability_tolerance: 1e-6,
+            parallel: true,
+            fingerprint: 1,
+            mle: None,
+        };
+        let mut merged: Vec<Option<SweepPoint>> = vec![None; values.len()];
+        for k in 0..3 {
+            let only: Vec<usize> = (k..values.len()).step_by(3).collect();
+            let d = run_sweep_subset::<_, _, STATES, { 2 * STATES }>(
+                "s",
+                &values,
+                Some(&only),
+                build,
+                &settings(),
+                &opts,
+            );
+            let got: Vec<usize> = d.points.iter().map(|p| p.index).collect();
+            assert_eq!(got, only);
+            for p in d.points {
+                let i = p.index;
+                assert!(merged[i].replace(p).is_none());
+            }
+        }
+        for (p, q) in whole.points.iter().zip(&merged) {
+            assert!(p.same_result(q.as_ref().expect("covered")));
         }
     }
 
