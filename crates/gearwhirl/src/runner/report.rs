@@ -20,6 +20,27 @@ pub trait Reporter: Send + Sync {
     fn advance(&self, _n: u64) {}
     /// The current loop has ended.
     fn finish(&self) {}
+    /// Whether the caller asked to stop (a binding's Ctrl-C); polled by [`check_interrupt`]
+    /// before each point of a seed-000 sweep or map. The command line never asks.
+    fn interrupted(&self) -> bool {
+        false
+    }
+}
+
+/// The unwinding payload of [`check_interrupt`]: a binding catches it
+/// (`std::panic::catch_unwind`) and reports the interruption. It is raised with
+/// [`std::panic::resume_unwind`], so no panic message is printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Interrupted;
+
+/// Stops the current command by unwinding with [`Interrupted`] when the reporter says
+/// [`Reporter::interrupted`]. Called before a sweep point starts, so every point finished so
+/// far has been saved in the sweep's store (and `--resume` reuses it); with the default
+/// reporters it never unwinds.
+pub fn check_interrupt() {
+    if reporter().interrupted() {
+        std::panic::resume_unwind(Box::new(Interrupted));
+    }
 }
 
 /// Messages to stderr, output to stdout, no progress display.

@@ -295,6 +295,7 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
     let bar = report::bar((values.len() * branches) as u64, "sweep");
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
+        report::check_interrupt();
         let s = study.at(param, v).map_err(|e| e.to_string())?;
         model_and_start::<M, N, N2>(&s)
     };
@@ -387,6 +388,7 @@ fn map_grid<M: RotorModel<N>, const N: usize, const N2: usize>(
     let bar = report::bar(cells as u64, "map");
     let tick = |_: &SweepPoint| bar.inc(1);
     let build = |v: f64| -> Result<(M, [f64; N]), String> {
+        report::check_interrupt();
         let s = study_at_cell(study, x, y, v as usize)?;
         model_and_start::<M, N, N2>(&s)
     };
