@@ -58,6 +58,7 @@ __all__ = [
     "keys_text",
     "presets",
     "load_npy_series",
+    "load_csv",
 ]
 
 Study = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
@@ -390,10 +391,55 @@ def stability(study: Study = None, *, preset=None, set=None, out=None, threads=N
     return _call(_gearwhirl.stability, study, preset, set, out, threads, progress)
 
 
+def load_csv(path: Union[str, "os.PathLike[str]"]) -> Dict[str, np.ndarray]:
+    """A CSV table written by gearwhirl (one header row) as ``{column: float64 array}``."""
+    with open(os.fspath(path), encoding="utf-8") as f:
+        names = f.readline().strip().split(",")
+    data = np.loadtxt(os.fspath(path), delimiter=",", skiprows=1, dtype=np.float64, ndmin=2)
+    return {n: np.ascontiguousarray(data[:, k]) for k, n in enumerate(names)}
+
+
+def _pressure_field(table: Dict[str, np.ndarray]) -> Dict[str, np.ndarray]:
+    theta = table["theta_deg"]
+    z = table["z_m"]
+    n_axial = int(np.argmax(theta != theta[0])) if np.any(theta != theta[0]) else len(theta)
+    n_theta = len(theta) // n_axial
+    field: Dict[str, np.ndarray] = {
+        "theta_deg": np.ascontiguousarray(theta[::n_axial]),
+        "z_m": np.ascontiguousarray(z[:n_axial]),
+    }
+    for k, v in table.items():
+        if k not in ("theta_deg", "z_m"):
+            field[k] = v.reshape(n_theta, n_axial)
+    return field
+
+
 def bearing(study: Study = None, *, preset=None, set=None, out=None, threads=None,
-            progress: Progress = None) -> Dict[str, Any]:
-    """``gearwhirl bearing``: a static finite journal-bearing study."""
-    return _call(_gearwhirl.bearing, study, preset, set, out, threads, progress)
+            progress: Progress = None, fields: bool = True) -> Dict[str, Any]:
+    """``gearwhirl bearing``: a static finite journal-bearing study.
+
+    With ``fields=True`` (the default) the result also holds the pressure field of the
+    operating point, ``r["pressure"]`` (``theta_deg`` (n_theta,), ``z_m`` (n_axial,) and
+    ``pressure_pa``, ``contact_pressure_pa`` (n_theta, n_axial) arrays), and the mid-plane
+    profile ``r["midplane"]`` (1-D arrays), read from the output folder (a temporary one when
+    ``out`` is None)."""
+    tmp = None
+    if fields and out is None:
+        tmp = tempfile.mkdtemp(prefix="gearwhirl-bearing-")
+    where = tmp if tmp is not None else out
+    try:
+        r = _call(_gearwhirl.bearing, study, preset, set, where, threads, progress)
+        if fields and where is not None:
+            p = os.path.join(os.fspath(where), "bearing-pressure.csv")
+            if os.path.exists(p):
+                r["pressure"] = _pressure_field(load_csv(p))
+            m = os.path.join(os.fspath(where), "bearing-midplane.csv")
+            if os.path.exists(m):
+                r["midplane"] = load_csv(m)
+        return r
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def response(
