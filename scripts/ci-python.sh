@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Builds the Python module (crates/gearwhirl-py) as a wheel, installs it in a fresh venv and
+# runs its pytest suite against the release `gearwhirl` binary.
+#
+# Cost: the wheel is built with the release profile into the workspace's target/ (the py crate
+# is its own Cargo workspace but shares CARGO_TARGET_DIR and the workspace's locked versions),
+# so after `cargo build --release -p gearwhirl-cli` (as .ci/run does) only pyo3, numpy and the
+# binding itself are compiled. Measured on the 2-core machine: see the README ("From Python").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+export CARGO_TERM_COLOR=never
+export CARGO_TARGET_DIR="$root/target"
+venv=${GEARWHIRL_PY_VENV:-/tmp/gearwhirl-py-venv}
+wheels=$(mktemp -d)
+trap 'rm -rf "$wheels"' EXIT
+start=$SECONDS
+
+echo "== python venv ($venv): maturin, pytest, numpy"
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --disable-pip-version-check "maturin>=1.5,<2" pytest numpy
+
+echo "== the CLI the tests compare with (a no-op after .ci/run's release build)"
+cargo build --release -p gearwhirl-cli
+
+echo "== wheel (maturin build --release)"
+(cd crates/gearwhirl-py && "$venv/bin/maturin" build --release --locked -o "$wheels" \
+  -i "$venv/bin/python")
+"$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall "$wheels"/gearwhirl-*.whl
+
+echo "== pytest"
+# From the tests folder, so `import gearwhirl` is the installed wheel, not the source tree.
+(cd crates/gearwhirl-py/tests &&
+  GEARWHIRL_BIN="$root/target/release/gearwhirl" "$venv/bin/python" -m pytest -q -p no:cacheprovider .)
+echo "ci-python: $((SECONDS - start)) s"
