@@ -20,6 +20,10 @@ echo "== python venv ($venv): maturin, pytest, numpy"
 python3 -m venv "$venv"
 "$venv/bin/pip" install -q --disable-pip-version-check "maturin>=1.5,<2" pytest numpy
 
+echo "== cargo fmt / clippy of the Python crate (its own workspace: not covered by --workspace)"
+cargo fmt --manifest-path crates/gearwhirl-py/Cargo.toml -- --check
+(cd crates/gearwhirl-py && cargo clippy --locked --all-targets -- -D warnings)
+
 echo "== the CLI the tests compare with (a no-op after .ci/run's release build)"
 cargo build --release -p gearwhirl-cli
 

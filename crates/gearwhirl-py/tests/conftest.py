@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[3]
 # Tiny studies: a transient of 20 revolutions and 8 recorded ones.
 TINY = {"integration.transient_revolutions": 20, "integration.recorded_revolutions": 8}
 # Keys that are timings, not results.
-TIMINGS = {"wall_seconds"}
+TIMINGS = {"wall_seconds", "seconds_per_step"}
 
 
 def cli_binary() -> Path:

@@ -47,7 +47,6 @@ def test_reference_preset_equals_cli():
 
 
 def test_run_equals_cli(tmp_path):
-    study = gw.__file__  # placeholder replaced below
     study = str(tmp_path / "quick.toml")
     with open(study, "w") as f:
         f.write(
@@ -59,4 +58,34 @@ def test_run_equals_cli(tmp_path):
     py = gw.run(study, out=tmp_path / "py")
     cli.pop("out")
     assert py.pop("out") == str(tmp_path / "py")
+    assert_same(py, cli)
+
+
+def test_embed_equals_cli():
+    assert_same(gw.embed(set=TINY), cli_json("embed", sets=TINY))
+
+
+def test_response_equals_cli():
+    ks = ["--preset", "kahraman-singh", "--param", "forcing_frequency", "--from", "0.5",
+          "--to", "1.0", "--steps", "3"]
+    py = gw.response(preset="kahraman-singh", param="forcing_frequency", from_=0.5, to=1.0,
+                     steps=3)
+    assert_same(py, cli_json("response", *ks))
+    gp = ["--param", "pinion_speed_rpm", "--from", "8000", "--to", "9000", "--steps", "2"]
+    py = gw.response("backlash-gear-pair", param="pinion_speed_rpm", from_=8000, to=9000,
+                     steps=2)
+    assert_same(py, cli_json("response", "--preset", "backlash-gear-pair", *gp))
+
+
+def test_map_equals_cli(tmp_path):
+    study = tmp_path / "map.toml"
+    study.write_text(
+        'preset = "water-gear-rotor"\n[integration]\ntransient_revolutions = 20\n'
+        'recorded_revolutions = 8\n[[analysis]]\nkind = "map"\nx = "s"\nx_from = 0.5\n'
+        'x_to = 1.5\nx_steps = 2\ny = "xi_r"\ny_from = 0.05\ny_to = 0.1\ny_steps = 2\n'
+    )
+    cli = cli_json("map", str(study), "--out", str(tmp_path / "cli"))
+    py = gw.map(study, out=tmp_path / "py")
+    cli.pop("out")
+    py.pop("out")
     assert_same(py, cli)
