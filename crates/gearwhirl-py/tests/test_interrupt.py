@@ -1,0 +1,48 @@
+"""Ctrl-C (SIGINT) stops a long sweep cleanly: KeyboardInterrupt, finished points kept."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+SCRIPT = textwrap.dedent(
+    """
+    import sys
+    import gearwhirl as gw
+
+    def progress(done, total):
+        print("done", done, total, flush=True)
+
+    try:
+        gw.bifurcation(param="s", from_=0.5, to=3.0, steps=40, threads=1, out=sys.argv[1],
+                       set={"integration.transient_revolutions": 20,
+                            "integration.recorded_revolutions": 8},
+                       progress=progress)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(3)
+    print("finished", flush=True)
+    """
+)
+
+
+def test_sigint_stops_sweep_and_keeps_points(tmp_path):
+    out = tmp_path / "sweep"
+    p = subprocess.Popen([sys.executable, "-c", SCRIPT, str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    for line in p.stdout:
+        if line.startswith("done 2 "):
+            break
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    rest, err = p.communicate(timeout=60)
+    stopped_after = time.monotonic() - sent
+    assert p.returncode == 3, (rest, err)
+    assert "interrupted" in rest
+    # One point at these settings takes well under a second: the sweep stops at once.
+    assert stopped_after < 5, stopped_after
+    saved = [f for f in (out / "points").rglob("*") if f.is_file()]
+    assert 2 <= len(saved) < 40, len(saved)
+    assert not (out / "manifest.json").exists()
