@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 import gearwhirl as gw  # noqa: E402
@@ -70,13 +71,15 @@ fig, ax = plt.subplots(2, 2, figsize=(10, 8))
 ax[0, 0].plot(sec["x_b"], sec["y_b"], ".k", markersize=3)
 ax[0, 0].set(title="Poincaré section (bearing)", xlabel="x_b / C", ylabel="y_b / C")
 ax[0, 1].semilogy(freq, amp + 1e-16)
-ax[0, 1].set(title="spectrum of x_b", xlabel="frequency / rotor speed", xlim=(0, 3))
+ax[0, 1].set(title="spectrum of x_b", xlabel="frequency / rotor speed", xlim=(0, 3),
+             ylim=(amp.max() * 1e-5, amp.max() * 2))
 for s in dim["signals"]:
     ax[1, 0].loglog(s["radii"], s["correlation_sum"], label=s["signal"])
     slopes = s["local_slopes"]
     ax[1, 1].semilogx(slopes[:, 0], slopes[:, 1], label=f"{s['signal']} D2={s['d2']}")
 ax[1, 0].set(title="correlation sum C(r)", xlabel="r", ylabel="C(r)")
 ax[1, 1].set(title="local slopes d log C / d log r", xlabel="r")
+ax[1, 1].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
 ax[1, 0].legend()
 ax[1, 1].legend(fontsize=7)
 fig.suptitle(f"s = 0.33: MLE = {lyap['mle_per_revolution']:.4g} per revolution")

@@ -155,7 +155,7 @@ fn execute(
             let err = PyRuntimeError::new_err(m);
             // The summary printed before the failure (if any), for the status of each point.
             if let Some(v) = last_json(&output) {
-                let _ = err.value(py).setattr("result", to_py(py, &v, None)?);
+                let _ = err.value(py).setattr("result", to_py(py, &v)?);
             }
             Err(err)
         }
@@ -203,7 +203,7 @@ fn last_json(output: &[String]) -> Option<Value> {
 /// The JSON summary of a command as Python objects.
 fn summary(py: Python<'_>, output: &[String]) -> PyResult<Py<PyAny>> {
     match last_json(output) {
-        Some(v) => to_py(py, &v, None),
+        Some(v) => to_py(py, &v),
         None => Err(PyRuntimeError::new_err(
             "the command printed no JSON summary",
         )),
@@ -211,7 +211,7 @@ fn summary(py: Python<'_>, output: &[String]) -> PyResult<Py<PyAny>> {
 }
 
 /// A JSON value as Python objects, numeric lists as numpy arrays (see the crate docs).
-fn to_py(py: Python<'_>, v: &Value, _key: Option<&str>) -> PyResult<Py<PyAny>> {
+fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
     Ok(match v {
         Value::Null => py.None(),
         Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any().unbind(),
@@ -232,7 +232,7 @@ fn to_py(py: Python<'_>, v: &Value, _key: Option<&str>) -> PyResult<Py<PyAny>> {
         Value::Object(m) => {
             let d = PyDict::new(py);
             for (k, x) in m {
-                d.set_item(k, to_py(py, x, Some(k))?)?;
+                d.set_item(k, to_py(py, x)?)?;
             }
             d.into_any().unbind()
         }
@@ -242,7 +242,7 @@ fn to_py(py: Python<'_>, v: &Value, _key: Option<&str>) -> PyResult<Py<PyAny>> {
             } else {
                 let l = PyList::empty(py);
                 for x in a {
-                    l.append(to_py(py, x, None)?)?;
+                    l.append(to_py(py, x)?)?;
                 }
                 l.into_any().unbind()
             }
