@@ -61,3 +61,24 @@ def test_keys_match_cli():
                 name = line.split("=", 1)[0].strip()
                 assert any(k == name or k.endswith("." + name) for k in keys), name
     assert gw.keys()["model.speed_ratio"] == gw.keys("water-gear-rotor")["model.speed_ratio"]
+
+
+def test_failed_computation_is_runtime_error_with_status():
+    sets = {**TINY, "model.speed_ratio": 0.01}
+    with pytest.raises(RuntimeError, match="above tolerance") as e:
+        gw.simulate(set=sets, series=False)
+    p = subprocess.run([str(cli_binary()), "simulate", "--json"]
+                       + [a for k, v in sets.items() for a in ("--set", f"{k}={v}")],
+                       capture_output=True, text=True)
+    assert p.returncode == 1
+    assert f"error: {e.value}" in p.stderr
+    # The summary printed before the failure rides on the exception.
+    import json
+    cli = json.loads(p.stdout.strip().splitlines()[-1])
+    assert_same(e.value.result, cli)
+    assert e.value.result["status"] != "ok"
+
+
+def test_help_shows_the_documented_keys():
+    assert "(n_theta, n_axial)" in gw.bearing.__doc__
+    assert "diagram" in gw.bifurcation.__doc__

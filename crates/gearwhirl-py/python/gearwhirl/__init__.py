@@ -484,3 +484,24 @@ def keys(preset: Optional[str] = None) -> Dict[str, Any]:
     flat: Dict[str, Any] = {}
     _flatten(tree, "", flat)
     return flat
+
+
+def _docs_from_stubs() -> None:
+    """``help()`` shows the stubs' docstrings (the documented keys and shapes): one source."""
+    import ast
+
+    path = os.path.join(os.path.dirname(__file__), "__init__.pyi")
+    try:
+        with open(path, encoding="utf-8") as f:
+            tree = ast.parse(f.read())
+    except (OSError, SyntaxError):
+        return
+    names = globals()
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef) and callable(names.get(node.name)):
+            doc = ast.get_docstring(node)
+            if doc:
+                names[node.name].__doc__ = doc
+
+
+_docs_from_stubs()
