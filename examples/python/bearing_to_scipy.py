@@ -34,7 +34,7 @@ fx = -2 * radius * integrate.trapezoid(half * np.cos(theta), theta)
 fy = -2 * radius * integrate.trapezoid(half * np.sin(theta), theta)
 load = np.hypot(fx, fy)
 print(f"film load: gearwhirl {b['film_load_n']:.6g} N, scipy trapezoid on its field {load:.6g} N "
-      f"(ratio {load / b["film_load_n"]:.6f})")
+      f"(ratio {load / b['film_load_n']:.6f})")
 
 # 2. A smooth interpolant of the field.
 spline = interpolate.RectBivariateSpline(theta[:-1], z, pressure)

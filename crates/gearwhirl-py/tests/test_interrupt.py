@@ -1,6 +1,5 @@
 """Ctrl-C (SIGINT) stops a long sweep cleanly: KeyboardInterrupt, finished points kept."""
 
-import os
 import signal
 import subprocess
 import sys
