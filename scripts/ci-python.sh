@@ -5,7 +5,9 @@
 # Cost: the wheel is built with the release profile into the workspace's target/ (the py crate
 # is its own Cargo workspace but shares CARGO_TARGET_DIR and the workspace's locked versions),
 # so after `cargo build --release -p gearwhirl-cli` (as .ci/run does) only pyo3, numpy and the
-# binding itself are compiled. Measured on the 2-core machine: see the README ("From Python").
+# binding itself are compiled. Not `--locked`: when the library gains a dependency, cargo adds
+# just that package to crates/gearwhirl-py/Cargo.lock instead of failing (commit the update).
+# Measured on the shared 2-core machine: about 2.5 min with pyo3 and numpy compiled from scratch.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -22,13 +24,13 @@ python3 -m venv "$venv"
 
 echo "== cargo fmt / clippy of the Python crate (its own workspace: not covered by --workspace)"
 cargo fmt --manifest-path crates/gearwhirl-py/Cargo.toml -- --check
-(cd crates/gearwhirl-py && cargo clippy --locked --all-targets -- -D warnings)
+(cd crates/gearwhirl-py && cargo clippy --all-targets -- -D warnings)
 
 echo "== the CLI the tests compare with (a no-op after .ci/run's release build)"
 cargo build --release -p gearwhirl-cli
 
 echo "== wheel (maturin build --release)"
-(cd crates/gearwhirl-py && "$venv/bin/maturin" build --release --locked -o "$wheels" \
+(cd crates/gearwhirl-py && "$venv/bin/maturin" build --release -o "$wheels" \
   -i "$venv/bin/python")
 "$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall "$wheels"/gearwhirl-*.whl
 
