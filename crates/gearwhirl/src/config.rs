@@ -344,7 +344,9 @@ pub struct RawModel {
     pub backlash: bool,
     /// Definition of ω_n.
     pub natural_frequency: NaturalFrequencyName,
-    /// Film eccentricity ratio at which a run is stopped as diverged (film closed).
+    /// Film eccentricity ratio at which a run is stopped as diverged (film closed); not used by
+    /// `film_law = "level-2"`, whose soft bush may let the journal pass ε = 1 (the film reports
+    /// where it closes).
     pub eccentricity_limit: f64,
     /// Variant V2: `on-disc` (default, the pinion is the rotor disc) or `separate` (a pinion
     /// body joined to the disc by `pinion_joint_*`).

@@ -284,7 +284,9 @@ pub struct Station<F = Film> {
     rate: f64,
     /// Film force law.
     law: F,
-    /// Squared film eccentricity at which the divergence guard stops a run.
+    /// Squared film eccentricity at which the divergence guard stops a run
+    /// (`model.eccentricity_limit`; for the Level-2 film, which may pass ε = 1, its
+    /// `MAX_DEFORMED_ECCENTRICITY`).
     e_limit2: f64,
 }
 
@@ -307,8 +309,15 @@ impl<F: FilmForceLaw> Station<F> {
             gs: g.gravity / (s * s),
             rate: g.sigma * g.turbulence_factor / g.speed_ratio
                 * (1.0 / g.alpha_j + 1.0 / h.alpha_b),
+            e_limit2: if law.name() == "level-2" {
+                // A soft bush lets the journal pass the rigid clearance circle; the film
+                // itself reports where it closes (`CouplingStatus::closed`).
+                let e = crate::model::bearing::average::MAX_DEFORMED_ECCENTRICITY;
+                e * e
+            } else {
+                o.eccentricity_limit * o.eccentricity_limit
+            },
             law,
-            e_limit2: o.eccentricity_limit * o.eccentricity_limit,
         }
     }
 

@@ -67,7 +67,7 @@
 //! Scratch lives in fixed stack arrays of [`MAX_GRID_POINTS`]: nothing is allocated.
 
 use super::fast::{exact_factors, FastAverageShortFilm};
-use super::table::FactorTable;
+use super::table::{FactorTable, FACTORS, TABLE_MAX_FILM};
 use super::MixedFilm;
 use crate::error::InputError;
 use crate::model::bearing::turbulence::Turbulence;
@@ -430,6 +430,20 @@ impl DeformableShortFilm {
         s.atan2(c)
     }
 
+    /// The grid factors and their derivatives at film H̃. The table ends at
+    /// `TABLE_MAX_FILM` (2: the thickest rigid film); a deformed film may be thicker (the
+    /// bracket of a Winkler point probes far), and there the factors are held at their value at
+    /// the end, with zero slope \[REC\], never the table's cubic extrapolated (which a run at
+    /// s = 2.3 found: P ~ 10⁷² at H̃ ~ 10²⁴).
+    #[inline(always)]
+    fn factors_with_derivative(&self, h: f64) -> ([f64; FACTORS], [f64; FACTORS]) {
+        if h > TABLE_MAX_FILM {
+            (self.grid_factors.eval(TABLE_MAX_FILM), [0.0; FACTORS])
+        } else {
+            self.grid_factors.eval_with_derivative(h)
+        }
+    }
+
     /// P = 4Π + κ_c F_{5/2} (film part, contact part) and dP/dH̃ at grid point k, film H̃.
     #[inline(always)]
     fn pressure(&self, h: f64, g: f64, w: f64) -> (f64, f64, f64) {
@@ -440,7 +454,7 @@ impl DeformableShortFilm {
     /// P (film part, contact part) and the derivatives of both parts d/dH̃.
     #[inline(always)]
     fn pressure_split(&self, h: f64, g: f64, w: f64) -> (f64, f64, f64, f64) {
-        let (f, d) = self.grid_factors.eval_with_derivative(h);
+        let (f, d) = self.factors_with_derivative(h);
         let q = f[0] * g + f[1] * w;
         let ih3 = 1.0 / (h * h * h);
         let (film, dfilm) = if q > 0.0 {
@@ -840,7 +854,7 @@ impl DeformableShortFilm {
         for k in 0..n {
             let (c, s) = self.node(k, rot);
             let h = (1.0 - x * c - y * s + delta[k]).max(FILM_FLOOR);
-            let f = self.grid_factors.eval_film(h);
+            let f = self.grid_factors.eval_film(h.min(TABLE_MAX_FILM));
             q[k] = f[0] * 0.5 * (by * c - bx * s) + f[1] * 0.5 * (y * c - x * s);
         }
         let (mut fx, mut fy, mut cx, mut cy) = (0.0, 0.0, 0.0, 0.0);
@@ -862,7 +876,7 @@ impl DeformableShortFilm {
                 *closed += 1;
             }
             let h = h.max(FILM_FLOOR);
-            let f = self.grid_factors.eval(h);
+            let f = self.grid_factors.eval(h.min(TABLE_MAX_FILM));
             let qq = f[0] * 0.5 * (by * c - bx * s) + f[1] * 0.5 * (y * c - x * s);
             let pf = if qq > 0.0 {
                 4.0 * qq * f[2] / (h * h * h)
@@ -908,7 +922,7 @@ impl DeformableShortFilm {
                         cr.at(t)
                     };
                     let h = (h0 + d).max(FILM_FLOOR);
-                    let f = self.grid_factors.eval_film(h);
+                    let f = self.grid_factors.eval_film(h.min(TABLE_MAX_FILM));
                     f[0] * 0.5 * (by * c - bx * s) + f[1] * 0.5 * (y * c - x * s)
                 };
                 let t0 = illinois_zero(q_at, q[k], q[k1]);
@@ -941,7 +955,7 @@ impl DeformableShortFilm {
             return z;
         }
         for _ in 0..30 {
-            let (f, d) = self.grid_factors.eval_with_derivative(h0 + z);
+            let (f, d) = self.factors_with_derivative(h0 + z);
             let r = z - d0 * f[3];
             let dr = 1.0 - d0 * d[3];
             if dr.is_nan() || dr <= 0.0 || r >= 0.0 {
