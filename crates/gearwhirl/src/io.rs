@@ -36,6 +36,28 @@ pub fn write_atomic_with(
     std::fs::rename(&tmp, path)
 }
 
+/// Removes the temporary files [`write_atomic_with`] names `.NAME.tmp-PID` that a killed
+/// process left directly in `dir` (not below it); returns how many. A missing folder has none.
+/// Only for a folder no other process is writing into at the moment.
+pub fn remove_stale_temporaries(dir: &Path) -> std::io::Result<usize> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(e),
+    };
+    let mut removed = 0;
+    for e in entries {
+        let e = e?;
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with('.') && name.contains(".tmp-") && e.file_type()?.is_file() {
+            std::fs::remove_file(e.path())?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 /// Streams a CSV table from row-major data with `header.len()` columns to a file, atomically.
 pub fn write_csv_flat(path: &Path, header: &[&str], data: &[f64]) -> std::io::Result<()> {
     let cols = header.len().max(1);

@@ -237,13 +237,29 @@ pub trait PointStore: Sync {
     fn load(&self, branch: Branch, index: usize) -> Option<SweepPoint>;
     /// Saves a finished point (atomically).
     fn save(&self, point: &SweepPoint) -> std::io::Result<()>;
+    /// The first failed save, if any (a full disk, an unwritable folder), as a message naming
+    /// the file. Once a store reports a failure the sweep computes no further points (they
+    /// could not be kept either): it returns the points finished so far and placeholders
+    /// (status `not_computed`) for the rest, and the caller reports the failure.
+    fn failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A [`PointStore`] holding one JSON file per point in a folder.
+///
+/// Crash safety: a point file is written to a temporary file in the same folder and renamed
+/// ([`crate::io::write_atomic`]), so a kill at any moment leaves either the complete file or
+/// none (plus perhaps a stale `.NAME.tmp-PID`, removed by [`DirectoryStore::remove_stale_temporaries`]).
+/// A point file that is nevertheless truncated or garbled (a crash of the file system, a
+/// copy cut short) does not parse and is treated as missing, so it is recomputed, never read
+/// as data.
 #[derive(Debug, Clone)]
 pub struct DirectoryStore {
     /// The folder.
     pub dir: PathBuf,
+    /// The first failed save (see [`PointStore::failure`]).
+    failed: std::sync::Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl DirectoryStore {
@@ -251,7 +267,15 @@ impl DirectoryStore {
     pub fn new(dir: impl AsRef<Path>) -> Self {
         DirectoryStore {
             dir: dir.as_ref().to_path_buf(),
+            failed: Default::default(),
         }
+    }
+
+    /// Removes the temporary files (`.NAME.tmp-PID`) a killed process left in the folder;
+    /// returns how many. Call it before a resumed sweep starts (no other process may be
+    /// writing into the folder then).
+    pub fn remove_stale_temporaries(&self) -> std::io::Result<usize> {
+        crate::io::remove_stale_temporaries(&self.dir)
     }
 
     fn path(&self, branch: Branch, index: usize) -> PathBuf {
@@ -261,14 +285,57 @@ impl DirectoryStore {
 
 impl PointStore for DirectoryStore {
     fn load(&self, branch: Branch, index: usize) -> Option<SweepPoint> {
+        // Unreadable, truncated or garbled (does not parse), or another point's file: missing.
         let text = std::fs::read_to_string(self.path(branch, index)).ok()?;
-        serde_json::from_str(&text).ok()
+        serde_json::from_str::<SweepPoint>(&text)
+            .ok()
+            .filter(|p| p.index == index && p.branch == branch)
     }
 
     fn save(&self, point: &SweepPoint) -> std::io::Result<()> {
-        std::fs::create_dir_all(&self.dir)?;
-        let text = serde_json::to_string(point).map_err(std::io::Error::other)?;
-        crate::io::write_atomic(&self.path(point.branch, point.index), text.as_bytes())
+        let path = self.path(point.branch, point.index);
+        let result = std::fs::create_dir_all(&self.dir).and_then(|()| {
+            let text = serde_json::to_string(point).map_err(std::io::Error::other)?;
+            crate::io::write_atomic(&path, text.as_bytes())
+        });
+        result.map_err(|e| {
+            let e = std::io::Error::new(e.kind(), format!("{}: {e}", path.display()));
+            let mut failed = self.failed.lock().unwrap_or_else(|p| p.into_inner());
+            failed.get_or_insert_with(|| e.to_string());
+            e
+        })
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.failed
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
+    }
+}
+
+/// The placeholder of a point a sweep did not compute because its store had failed.
+fn not_computed(index: usize, value: f64, branch: Branch, fingerprint: u64) -> SweepPoint {
+    SweepPoint {
+        index,
+        value,
+        branch,
+        status: PointStatus {
+            label: "not_computed".into(),
+            detail: "not computed: the point store failed".into(),
+            t: None,
+            reliable: false,
+        },
+        section: Vec::new(),
+        final_state: Vec::new(),
+        max_error_estimate: f64::NAN,
+        max_substeps: 0,
+        wall_seconds: 0.0,
+        fingerprint,
+        mle: None,
+        mle_standard_error: None,
+        mle_revolutions: None,
+        mle_status: None,
     }
 }
 
@@ -468,7 +535,8 @@ where
         |p: &SweepPoint, i: usize| p.value.to_bits() == values[i].to_bits() && p.fingerprint == fp;
     let finish = |p: SweepPoint| {
         if let Some(store) = opts.store {
-            // A failed save only costs a recomputation on resume; report it as a warning.
+            // A failed save is remembered by the store (`failure`): the sweep then stops
+            // computing and the caller reports it, with the points saved so far intact.
             if let Err(e) = store.save(&p) {
                 eprintln!("warning: could not save sweep point {}: {e}", p.index);
             }
@@ -476,12 +544,16 @@ where
         (opts.progress)(&p);
         p
     };
+    let failed = || opts.store.is_some_and(|s| s.failure().is_some());
     let fresh = |i: usize| -> SweepPoint {
         if let Some(p) = opts.store.and_then(|s| s.load(Branch::Fresh, i)) {
             if matches(&p, i) {
                 (opts.progress)(&p);
                 return p;
             }
+        }
+        if failed() {
+            return not_computed(i, values[i], Branch::Fresh, fp);
         }
         finish(run_point::<S, B, N, N2>(
             &build,
@@ -513,6 +585,7 @@ where
                     (opts.progress)(&p);
                     p
                 }
+                None if failed() => not_computed(i, values[i], branch, fp),
                 None => finish(run_point::<S, B, N, N2>(
                     &build, i, values[i], branch, start, settings, tol, fp, mle,
                 )),

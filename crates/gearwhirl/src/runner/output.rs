@@ -63,6 +63,10 @@ impl OutDir {
                 dir.display()
             ))
         })?;
+        // Temporary files of a killed earlier run (`--resume` writes every file again).
+        crate::io::remove_stale_temporaries(dir).map_err(|e| {
+            RunError::Compute(format!("cannot clean output folder {}: {e}", dir.display()))
+        })?;
         Ok(OutDir {
             dir: dir.to_path_buf(),
             files: Vec::new(),

@@ -414,6 +414,15 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
+    if let Some(why) = store.and_then(|s| s.failure()) {
+        let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
+        return Err(RunError::Compute(format!(
+            "cannot save sweep point {why}; the sweep stopped ({} of {} points finished and \
+             kept); free space or fix the output folder, then rerun with --resume",
+            kept.count(),
+            d.points.len()
+        )));
+    }
     Ok((d, fp))
 }
 
@@ -517,6 +526,15 @@ fn map_points<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
+    if let Some(why) = store.and_then(|s| s.failure()) {
+        let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
+        return Err(RunError::Compute(format!(
+            "cannot save sweep point {why}; the sweep stopped ({} of {} points finished and \
+             kept); free space or fix the output folder, then rerun with --resume",
+            kept.count(),
+            d.points.len()
+        )));
+    }
     Ok((d, fp))
 }
 
@@ -975,7 +993,12 @@ fn store_for(dir: &Path, name: &str, resume: bool) -> Result<DirectoryStore, Run
         std::fs::remove_dir_all(&pdir)
             .map_err(|e| RunError::Compute(format!("cannot clear {}: {e}", pdir.display())))?;
     }
-    Ok(DirectoryStore::new(pdir))
+    let store = DirectoryStore::new(pdir);
+    // A killed run may have left temporary files of points it was writing.
+    store.remove_stale_temporaries().map_err(|e| {
+        RunError::Compute(format!("cannot clean {}: {e}", store.dir.display()))
+    })?;
+    Ok(store)
 }
 
 /// `gearwhirl bifurcation`.
