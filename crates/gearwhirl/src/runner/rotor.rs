@@ -414,16 +414,26 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
-    if let Some(why) = store.and_then(|s| s.failure()) {
-        let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
-        return Err(RunError::Compute(format!(
-            "cannot save sweep point {why}; the sweep stopped ({} of {} points finished and \
-             kept); free space or fix the output folder, then rerun with --resume",
-            kept.count(),
-            d.points.len()
-        )));
-    }
+    check_saved(store, &d)?;
     Ok((d, fp))
+}
+
+/// The error of a sweep whose store failed to save a point (a full disk, an unwritable
+/// folder): it names the file and the system's reason; the points saved before are kept.
+fn check_saved(store: Option<&dyn PointStore>, d: &BifurcationDiagram) -> Result<(), RunError> {
+    match store.and_then(|s| s.failure()) {
+        None => Ok(()),
+        Some(why) => {
+            let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
+            Err(RunError::Compute(format!(
+                "cannot save sweep point {why}; the sweep stopped ({} of {} points finished); \
+                 the points saved before are kept: free space or fix the output folder, then \
+                 rerun with --resume",
+                kept.count(),
+                d.points.len()
+            )))
+        }
+    }
 }
 
 /// Benettin settings of a sweep's per-point exponent (`integration.lyapunov_*` keys):
@@ -526,15 +536,7 @@ fn map_points<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
-    if let Some(why) = store.and_then(|s| s.failure()) {
-        let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
-        return Err(RunError::Compute(format!(
-            "cannot save sweep point {why}; the sweep stopped ({} of {} points finished and \
-             kept); free space or fix the output folder, then rerun with --resume",
-            kept.count(),
-            d.points.len()
-        )));
-    }
+    check_saved(Some(store), &d)?;
     Ok((d, fp))
 }
 
