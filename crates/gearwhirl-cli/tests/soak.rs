@@ -155,7 +155,10 @@ fn assert_same_output(whole: &Path, got: &Path) -> usize {
             bytes += 1;
         }
     }
-    assert!(bytes >= 2, "CSV and NPY compared byte for byte ({bytes} files)");
+    assert!(
+        bytes >= 2,
+        "CSV and NPY compared byte for byte ({bytes} files)"
+    );
     bytes
 }
 
@@ -287,6 +290,8 @@ fn damaged_point_files_are_recomputed_on_resume() {
     // A stale temporary file of a killed write.
     std::fs::write(pd.join(".fresh-00010.json.tmp-99999"), b"{\"ind").unwrap();
     std::fs::write(out.join(".bifurcation-s.csv.tmp-99999"), b"s,x").unwrap();
+    // The `--out` write probe of a run killed between its create and remove.
+    std::fs::write(out.join(".gearwhirl-write-probe-99999"), b"").unwrap();
     let o = run_to_end(&out, true);
     assert_ok(&o, "resume");
     assert_same_output(whole, &out);
@@ -300,7 +305,14 @@ impl Tmpfs {
     fn mount(name: &str, size: &str) -> Option<Tmpfs> {
         let dir = tmp(name);
         let ok = Command::new("mount")
-            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs", s(&dir)])
+            .args([
+                "-t",
+                "tmpfs",
+                "-o",
+                &format!("size={size}"),
+                "tmpfs",
+                s(&dir),
+            ])
             .stderr(Stdio::null())
             .status()
             .is_ok_and(|st| st.success());
@@ -343,7 +355,10 @@ fn assert_failed_cleanly(o: &Output, out: &Path, reason: &str, at_least: usize) 
         err.contains(s(&pd)) && err.contains(reason),
         "the error names the file and says {reason:?}: {err}"
     );
-    assert!(err.contains("--resume"), "the error says how to go on: {err}");
+    assert!(
+        err.contains("--resume"),
+        "the error says how to go on: {err}"
+    );
     let kept = point_files(out);
     assert!(kept >= at_least && kept < STEPS, "{kept} points kept");
     for e in std::fs::read_dir(&pd).unwrap() {
@@ -415,6 +430,9 @@ fn read_only_output_stops_the_sweep_with_the_path_and_keeps_earlier_points() {
     let o = break_mid_run(&out, 3, || remount("ro"));
     assert_failed_cleanly(&o, &out, "Read-only file system", 3);
     remount("rw");
-    assert_ok(&run_to_end(&out, true), "resume after remounting read-write");
+    assert_ok(
+        &run_to_end(&out, true),
+        "resume after remounting read-write",
+    );
     assert_same_output(whole, &out);
 }

@@ -36,8 +36,9 @@ pub fn write_atomic_with(
     std::fs::rename(&tmp, path)
 }
 
-/// Removes the temporary files [`write_atomic_with`] names `.NAME.tmp-PID` that a killed
-/// process left directly in `dir` (not below it); returns how many. A missing folder has none.
+/// Removes the temporary files a killed process left directly in `dir` (not below it): the
+/// `.NAME.tmp-PID` of [`write_atomic_with`] and the runner's `.gearwhirl-write-probe-PID`;
+/// returns how many. A missing folder has none.
 /// Only for a folder no other process is writing into at the moment.
 pub fn remove_stale_temporaries(dir: &Path) -> std::io::Result<usize> {
     let entries = match std::fs::read_dir(dir) {
@@ -50,7 +51,11 @@ pub fn remove_stale_temporaries(dir: &Path) -> std::io::Result<usize> {
         let e = e?;
         let name = e.file_name();
         let name = name.to_string_lossy();
-        if name.starts_with('.') && name.contains(".tmp-") && e.file_type()?.is_file() {
+        // `.NAME.tmp-PID` of `write_atomic_with`, `.gearwhirl-write-probe-PID` of the runner's
+        // `--out` check (a kill can land between its create and remove: found by the soak test).
+        let stale = name.starts_with('.')
+            && (name.contains(".tmp-") || name.starts_with(".gearwhirl-write-probe-"));
+        if stale && e.file_type()?.is_file() {
             std::fs::remove_file(e.path())?;
             removed += 1;
         }

@@ -398,7 +398,6 @@ fn sweeps_are_bit_identical_across_thread_counts() {
     };
     use gearwhirl::analysis::response::ResponseSettings;
     use gearwhirl::model::water_gear_rotor::{Options, WaterGearRotor, STATES};
-    use gearwhirl::model::RotorModel;
     let build = |s: f64| -> Result<(WaterGearRotor, [f64; STATES]), String> {
         let m = WaterGearRotor::new(&Parameters::default(), &Options::default(), s)
             .map_err(|e| e.to_string())?;
@@ -452,7 +451,11 @@ fn sweeps_are_bit_identical_across_thread_counts() {
                     a.index
                 );
             }
-            assert_eq!(text(&one), text(&many), "{continuation:?}, {threads} threads");
+            assert_eq!(
+                text(&one),
+                text(&many),
+                "{continuation:?}, {threads} threads"
+            );
         }
     }
 }

@@ -997,9 +997,9 @@ fn store_for(dir: &Path, name: &str, resume: bool) -> Result<DirectoryStore, Run
     }
     let store = DirectoryStore::new(pdir);
     // A killed run may have left temporary files of points it was writing.
-    store.remove_stale_temporaries().map_err(|e| {
-        RunError::Compute(format!("cannot clean {}: {e}", store.dir.display()))
-    })?;
+    store
+        .remove_stale_temporaries()
+        .map_err(|e| RunError::Compute(format!("cannot clean {}: {e}", store.dir.display())))?;
     Ok(store)
 }
 
