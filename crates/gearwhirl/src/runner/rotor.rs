@@ -414,7 +414,26 @@ fn sweep<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
+    check_saved(store, &d)?;
     Ok((d, fp))
+}
+
+/// The error of a sweep whose store failed to save a point (a full disk, an unwritable
+/// folder): it names the file and the system's reason; the points saved before are kept.
+fn check_saved(store: Option<&dyn PointStore>, d: &BifurcationDiagram) -> Result<(), RunError> {
+    match store.and_then(|s| s.failure()) {
+        None => Ok(()),
+        Some(why) => {
+            let kept = d.points.iter().filter(|p| p.status.label != "not_computed");
+            Err(RunError::Compute(format!(
+                "cannot save sweep point {why}; the sweep stopped ({} of {} points finished); \
+                 the points saved before are kept: free space or fix the output folder, then \
+                 rerun with --resume",
+                kept.count(),
+                d.points.len()
+            )))
+        }
+    }
 }
 
 /// Benettin settings of a sweep's per-point exponent (`integration.lyapunov_*` keys):
@@ -517,6 +536,7 @@ fn map_points<M: RotorModel<N>, const N: usize, const N2: usize>(
         &opts,
     );
     bar.finish_and_clear();
+    check_saved(Some(store), &d)?;
     Ok((d, fp))
 }
 
@@ -975,7 +995,12 @@ fn store_for(dir: &Path, name: &str, resume: bool) -> Result<DirectoryStore, Run
         std::fs::remove_dir_all(&pdir)
             .map_err(|e| RunError::Compute(format!("cannot clear {}: {e}", pdir.display())))?;
     }
-    Ok(DirectoryStore::new(pdir))
+    let store = DirectoryStore::new(pdir);
+    // A killed run may have left temporary files of points it was writing.
+    store
+        .remove_stale_temporaries()
+        .map_err(|e| RunError::Compute(format!("cannot clean {}: {e}", store.dir.display())))?;
+    Ok(store)
 }
 
 /// `gearwhirl bifurcation`.
