@@ -135,19 +135,32 @@ pub fn read_series(
     let field = format!("--data {}", path.display());
     let bytes = std::fs::read(path)
         .map_err(|e| InputError::invalid(&field, format!("cannot read: {e}")))?;
+    parse_series(&bytes, column, &field)
+}
+
+/// The series of [`read_series`] from the bytes of a file already in memory: NPY when the
+/// bytes start with the NPY magic, else CSV text. `field` names the input in errors (e.g.
+/// `--data FILE`). Same checks and errors as [`read_series`]; never panics on any bytes (the
+/// `csv_series` and `npy_series` fuzz targets call it).
+pub fn parse_series(
+    bytes: &[u8],
+    column: Option<&str>,
+    field: &str,
+) -> Result<Vec<f64>, crate::error::InputError> {
+    use crate::error::InputError;
     let values = if bytes.starts_with(b"\x93NUMPY") {
-        read_npy_column(&bytes, column).map_err(|m| InputError::invalid(&field, m))?
+        read_npy_column(bytes, column).map_err(|m| InputError::invalid(field, m))?
     } else {
-        let text = String::from_utf8(bytes)
-            .map_err(|_| InputError::invalid(&field, "not UTF-8 text (CSV) nor NPY"))?;
-        read_csv_column(&text, column).map_err(|m| InputError::invalid(&field, m))?
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| InputError::invalid(field, "not UTF-8 text (CSV) nor NPY"))?;
+        read_csv_column(text, column).map_err(|m| InputError::invalid(field, m))?
     };
     if values.is_empty() {
-        return Err(InputError::invalid(&field, "the series is empty"));
+        return Err(InputError::invalid(field, "the series is empty"));
     }
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(InputError::invalid(
-            &field,
+            field,
             format!("value {} at sample {k} is not finite", values[k]),
         ));
     }
