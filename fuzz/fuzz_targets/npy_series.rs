@@ -13,6 +13,10 @@ fuzz_target!(|data: &[u8]| {
     // Inputs that already carry the magic (seeds from real files) are taken as they are.
     bytes.extend_from_slice(body.strip_prefix(b"\x93NUMPY").unwrap_or(body));
     let index = (pick % 4).to_string();
-    let column = if pick % 2 == 0 { None } else { Some(index.as_str()) };
+    let column = if pick % 2 == 0 {
+        None
+    } else {
+        Some(index.as_str())
+    };
     let _ = gearwhirl::io::parse_series(&bytes, column, "fuzz");
 });

@@ -299,7 +299,15 @@ fn read_npy_column(b: &[u8], column: Option<&str>) -> Result<Vec<f64>, String> {
             ))
         }
     };
-    if data.len() < rows * cols * width {
+    if cols == 0 {
+        return Err(format!("NPY array of shape {shape:?} has no columns"));
+    }
+    // Checked: a header can claim any shape, and a wrapped product would pass the length check.
+    let needed = rows
+        .checked_mul(cols)
+        .and_then(|n| n.checked_mul(width))
+        .ok_or_else(|| format!("NPY shape {shape:?} is too large"))?;
+    if data.len() < needed {
         return Err("NPY data shorter than its shape".into());
     }
     let col = match (column, cols) {
@@ -514,5 +522,41 @@ mod tests {
             .collect();
         assert!(leftovers.is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An NPY file whose header is `header` (version 1.0, unpadded) followed by `data`.
+    fn npy_with_header(header: &str, data: &[u8]) -> Vec<u8> {
+        let mut b = b"\x93NUMPY\x01\x00".to_vec();
+        b.extend_from_slice(&(header.len() as u16).to_le_bytes());
+        b.extend_from_slice(header.as_bytes());
+        b.extend_from_slice(data);
+        b
+    }
+
+    /// Found by the `npy_series` fuzz target: a 2-D shape with zero columns, `(4, 0)`, made the
+    /// column check compute `cols - 1` and panic (subtract with overflow) instead of an error.
+    #[test]
+    fn npy_with_zero_columns_is_an_error_not_a_panic() {
+        let b = npy_with_header(
+            "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 0), }",
+            &[0; 16],
+        );
+        for column in [None, Some("0"), Some("1")] {
+            let e = parse_series(&b, column, "--data x.npy").unwrap_err();
+            assert!(e.to_string().contains("no columns"), "{e}");
+        }
+    }
+
+    /// A header may claim any shape: rows × cols × width must not wrap round (a wrapped product
+    /// would pass the length check and index past the data).
+    #[test]
+    fn npy_with_a_shape_too_large_for_memory_is_an_error() {
+        let big = usize::MAX / 2 + 1;
+        let b = npy_with_header(
+            &format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({big}, 2), }}"),
+            &[0; 16],
+        );
+        let e = parse_series(&b, Some("0"), "--data x.npy").unwrap_err();
+        assert!(e.to_string().contains("too large"), "{e}");
     }
 }
