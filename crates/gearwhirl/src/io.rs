@@ -162,19 +162,32 @@ pub fn read_series(
     let field = format!("--data {}", path.display());
     let bytes = std::fs::read(path)
         .map_err(|e| InputError::invalid(&field, format!("cannot read: {e}")))?;
+    parse_series(&bytes, column, &field)
+}
+
+/// The series of [`read_series`] from the bytes of a file already in memory: NPY when the
+/// bytes start with the NPY magic, else CSV text. `field` names the input in errors (e.g.
+/// `--data FILE`). Same checks and errors as [`read_series`]; never panics on any bytes (the
+/// `csv_series` and `npy_series` fuzz targets call it).
+pub fn parse_series(
+    bytes: &[u8],
+    column: Option<&str>,
+    field: &str,
+) -> Result<Vec<f64>, crate::error::InputError> {
+    use crate::error::InputError;
     let values = if bytes.starts_with(b"\x93NUMPY") {
-        read_npy_column(&bytes, column).map_err(|m| InputError::invalid(&field, m))?
+        read_npy_column(bytes, column).map_err(|m| InputError::invalid(field, m))?
     } else {
-        let text = String::from_utf8(bytes)
-            .map_err(|_| InputError::invalid(&field, "not UTF-8 text (CSV) nor NPY"))?;
-        read_csv_column(&text, column).map_err(|m| InputError::invalid(&field, m))?
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| InputError::invalid(field, "not UTF-8 text (CSV) nor NPY"))?;
+        read_csv_column(text, column).map_err(|m| InputError::invalid(field, m))?
     };
     if values.is_empty() {
-        return Err(InputError::invalid(&field, "the series is empty"));
+        return Err(InputError::invalid(field, "the series is empty"));
     }
     if let Some(k) = values.iter().position(|v| !v.is_finite()) {
         return Err(InputError::invalid(
-            &field,
+            field,
             format!("value {} at sample {k} is not finite", values[k]),
         ));
     }
@@ -313,7 +326,15 @@ fn read_npy_column(b: &[u8], column: Option<&str>) -> Result<Vec<f64>, String> {
             ))
         }
     };
-    if data.len() < rows * cols * width {
+    if cols == 0 {
+        return Err(format!("NPY array of shape {shape:?} has no columns"));
+    }
+    // Checked: a header can claim any shape, and a wrapped product would pass the length check.
+    let needed = rows
+        .checked_mul(cols)
+        .and_then(|n| n.checked_mul(width))
+        .ok_or_else(|| format!("NPY shape {shape:?} is too large"))?;
+    if data.len() < needed {
         return Err("NPY data shorter than its shape".into());
     }
     let col = match (column, cols) {
@@ -528,5 +549,41 @@ mod tests {
             .collect();
         assert!(leftovers.is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An NPY file whose header is `header` (version 1.0, unpadded) followed by `data`.
+    fn npy_with_header(header: &str, data: &[u8]) -> Vec<u8> {
+        let mut b = b"\x93NUMPY\x01\x00".to_vec();
+        b.extend_from_slice(&(header.len() as u16).to_le_bytes());
+        b.extend_from_slice(header.as_bytes());
+        b.extend_from_slice(data);
+        b
+    }
+
+    /// Found by the `npy_series` fuzz target: a 2-D shape with zero columns, `(4, 0)`, made the
+    /// column check compute `cols - 1` and panic (subtract with overflow) instead of an error.
+    #[test]
+    fn npy_with_zero_columns_is_an_error_not_a_panic() {
+        let b = npy_with_header(
+            "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 0), }",
+            &[0; 16],
+        );
+        for column in [None, Some("0"), Some("1")] {
+            let e = parse_series(&b, column, "--data x.npy").unwrap_err();
+            assert!(e.to_string().contains("no columns"), "{e}");
+        }
+    }
+
+    /// A header may claim any shape: rows × cols × width must not wrap round (a wrapped product
+    /// would pass the length check and index past the data).
+    #[test]
+    fn npy_with_a_shape_too_large_for_memory_is_an_error() {
+        let big = usize::MAX / 2 + 1;
+        let b = npy_with_header(
+            &format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({big}, 2), }}"),
+            &[0; 16],
+        );
+        let e = parse_series(&b, Some("0"), "--data x.npy").unwrap_err();
+        assert!(e.to_string().contains("too large"), "{e}");
     }
 }
