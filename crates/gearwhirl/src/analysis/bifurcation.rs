@@ -314,15 +314,22 @@ impl PointStore for DirectoryStore {
     }
 }
 
-/// The placeholder of a point a sweep did not compute because its store had failed.
-fn not_computed(index: usize, value: f64, branch: Branch, fingerprint: u64) -> SweepPoint {
+/// A point that carries only a status (`label`, `detail`): no section, no state.
+fn status_only(
+    index: usize,
+    value: f64,
+    branch: Branch,
+    fingerprint: u64,
+    label: &str,
+    detail: String,
+) -> SweepPoint {
     SweepPoint {
         index,
         value,
         branch,
         status: PointStatus {
-            label: "not_computed".into(),
-            detail: "not computed: the point store failed".into(),
+            label: label.into(),
+            detail,
             t: None,
             reliable: false,
         },
@@ -337,6 +344,18 @@ fn not_computed(index: usize, value: f64, branch: Branch, fingerprint: u64) -> S
         mle_revolutions: None,
         mle_status: None,
     }
+}
+
+/// The placeholder of a point a sweep did not compute because its store had failed.
+fn not_computed(index: usize, value: f64, branch: Branch, fingerprint: u64) -> SweepPoint {
+    status_only(
+        index,
+        value,
+        branch,
+        fingerprint,
+        "not_computed",
+        "not computed: the point store failed".into(),
+    )
 }
 
 /// A finished sweep.
@@ -382,27 +401,7 @@ where
     B: Fn(f64) -> Result<(S, [f64; N]), String> + Sync,
 {
     match build(value) {
-        Err(message) => SweepPoint {
-            index,
-            value,
-            branch,
-            status: PointStatus {
-                label: "invalid_input".into(),
-                detail: message,
-                t: None,
-                reliable: false,
-            },
-            section: Vec::new(),
-            final_state: Vec::new(),
-            max_error_estimate: f64::NAN,
-            max_substeps: 0,
-            wall_seconds: 0.0,
-            fingerprint,
-            mle: None,
-            mle_standard_error: None,
-            mle_revolutions: None,
-            mle_status: None,
-        },
+        Err(message) => status_only(index, value, branch, fingerprint, "invalid_input", message),
         Ok((sys, x_default)) => {
             let x0 = start.unwrap_or(x_default);
             let r = run_response(&sys, x0, settings);
