@@ -18,9 +18,10 @@ wheels=$(mktemp -d)
 trap 'rm -rf "$wheels"' EXIT
 start=$SECONDS
 
-echo "== python venv ($venv): maturin, pytest, numpy"
+echo "== python venv ($venv): maturin, pytest, numpy, dask[distributed]"
 python3 -m venv "$venv"
-"$venv/bin/pip" install -q --disable-pip-version-check "maturin>=1.5,<2" pytest numpy
+"$venv/bin/pip" install -q --disable-pip-version-check "maturin>=1.5,<2" pytest numpy \
+  "dask[distributed]"
 
 echo "== cargo fmt / clippy of the Python crate (its own workspace: not covered by --workspace)"
 cargo fmt --manifest-path crates/gearwhirl-py/Cargo.toml -- --check
@@ -37,5 +38,6 @@ echo "== wheel (maturin build --release)"
 echo "== pytest"
 # From the tests folder, so `import gearwhirl` is the installed wheel, not the source tree.
 (cd crates/gearwhirl-py/tests &&
-  GEARWHIRL_BIN="$root/target/release/gearwhirl" "$venv/bin/python" -m pytest -q -p no:cacheprovider .)
+  GEARWHIRL_BIN="$root/target/release/gearwhirl" GEARWHIRL_REQUIRE_DASK=1 \
+    "$venv/bin/python" -m pytest -q -p no:cacheprovider .)
 echo "ci-python: $((SECONDS - start)) s"

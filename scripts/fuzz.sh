@@ -4,7 +4,8 @@
 #   scripts/fuzz.sh [SECONDS]          e.g. scripts/fuzz.sh 300
 #   FUZZ_TARGETS="csv_series npy_series" scripts/fuzz.sh 30    (a subset)
 #
-# Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Each target starts
+# Needs the nightly toolchain; installs cargo-fuzz (`cargo install cargo-fuzz --locked`) if it
+# is missing. Each target starts
 # from its seeds (fuzz/seeds/TARGET: the example studies, small CSV/NPY/shard files) and the
 # corpus it grew before (fuzz/corpus/TARGET, not committed); a crash leaves its input in
 # fuzz/artifacts/TARGET/ (reproduce with `cargo +nightly fuzz run TARGET FILE`). Limits: 2 GB of
@@ -16,6 +17,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 targets=${FUZZ_TARGETS:-"study_toml set_override csv_series npy_series shard_file"}
 mkdir -p fuzz/logs
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    echo "== installing cargo-fuzz (cargo install cargo-fuzz --locked)"
+    cargo install cargo-fuzz --locked || exit 1
+fi
 cargo +nightly fuzz build --fuzz-dir fuzz || exit 1
 failed=0
 summary=""

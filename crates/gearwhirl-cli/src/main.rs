@@ -392,13 +392,13 @@ fn main() -> ExitCode {
             resume,
             shard,
         } => parse_shard(shard.as_deref())
-            .and_then(|s| runner::run_sharded(&study.request(), resume, s).map(|_| ())),
+            .and_then(|s| runner::run(&study.request(), resume, s).map(|_| ())),
         Command::Map {
             study,
             resume,
             shard,
         } => parse_shard(shard.as_deref())
-            .and_then(|s| runner::map_sharded(&study.request(), resume, s).map(|_| ())),
+            .and_then(|s| runner::map(&study.request(), resume, s).map(|_| ())),
         Command::Merge {
             files, out, json, ..
         } => runner::merge(&files, &out, json),
@@ -447,7 +447,7 @@ fn main() -> ExitCode {
             waterfall,
             shard,
         } => parse_shard(shard.as_deref()).and_then(|s| {
-            runner::bifurcation_sharded(
+            runner::bifurcation(
                 &study.request(),
                 &runner::SweepRequest {
                     param,
@@ -458,8 +458,8 @@ fn main() -> ExitCode {
                     resume,
                     mle,
                     waterfall,
+                    shard: s,
                 },
-                s,
             )
         }),
         Command::Lyapunov {

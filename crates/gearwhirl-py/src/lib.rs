@@ -352,6 +352,28 @@ fn data_method(name: &str) -> PyResult<runner::DataMethod> {
     })
 }
 
+/// `shard="K/N"` parsed as `--shard` is (bad text is a `ValueError` naming `--shard`).
+fn shard(text: Option<String>) -> PyResult<Option<runner::shard::Shard>> {
+    text.map(|t| runner::shard::Shard::parse(&t))
+        .transpose()
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// `gearwhirl merge FILES… --out OUT`: the shard files joined into the single-machine result.
+#[pyfunction]
+#[pyo3(signature = (files, out, progress=None))]
+fn merge(
+    py: Python<'_>,
+    files: Vec<PathBuf>,
+    out: PathBuf,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Py<PyAny>> {
+    let output = execute(py, None, progress, move || {
+        runner::merge(&files, &out, true)
+    })?;
+    summary(py, &output)
+}
+
 /// `gearwhirl simulate`.
 #[pyfunction]
 #[pyo3(signature = (study=None, preset=None, sets=vec![], out=None, threads=None, progress=None))]
@@ -371,7 +393,8 @@ fn simulate(
 /// `gearwhirl bifurcation`.
 #[pyfunction]
 #[pyo3(signature = (study=None, preset=None, sets=vec![], out=None, threads=None, progress=None,
-    *, param, from_, to, steps, continuation="none", resume=false, mle=false, waterfall=None))]
+    *, param, from_, to, steps, continuation="none", resume=false, mle=false, waterfall=None,
+    shard=None))]
 fn bifurcation(
     py: Python<'_>,
     study: Option<PathBuf>,
@@ -388,7 +411,9 @@ fn bifurcation(
     resume: bool,
     mle: bool,
     waterfall: Option<String>,
+    shard: Option<String>,
 ) -> PyResult<Py<PyAny>> {
+    let shard = self::shard(shard)?;
     let s = runner::SweepRequest {
         param,
         from: from_,
@@ -398,6 +423,7 @@ fn bifurcation(
         resume,
         mle,
         waterfall,
+        shard,
     };
     let req = request(study, preset, sets, out, threads);
     command(py, req, progress, move |r| runner::bifurcation(r, &s))
@@ -406,7 +432,7 @@ fn bifurcation(
 /// `gearwhirl run`.
 #[pyfunction]
 #[pyo3(signature = (study=None, preset=None, sets=vec![], out=None, threads=None, progress=None,
-    *, resume=false))]
+    *, resume=false, shard=None))]
 fn run(
     py: Python<'_>,
     study: Option<PathBuf>,
@@ -416,17 +442,19 @@ fn run(
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
     resume: bool,
+    shard: Option<String>,
 ) -> PyResult<Py<PyAny>> {
+    let shard = self::shard(shard)?;
     let req = request(study, preset, sets, out, threads);
     command(py, req, progress, move |r| {
-        runner::run(r, resume).map(|_| ())
+        runner::run(r, resume, shard).map(|_| ())
     })
 }
 
 /// `gearwhirl map`.
 #[pyfunction]
 #[pyo3(signature = (study=None, preset=None, sets=vec![], out=None, threads=None, progress=None,
-    *, resume=false))]
+    *, resume=false, shard=None))]
 fn map(
     py: Python<'_>,
     study: Option<PathBuf>,
@@ -436,10 +464,12 @@ fn map(
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
     resume: bool,
+    shard: Option<String>,
 ) -> PyResult<Py<PyAny>> {
+    let shard = self::shard(shard)?;
     let req = request(study, preset, sets, out, threads);
     command(py, req, progress, move |r| {
-        runner::map(r, resume).map(|_| ())
+        runner::map(r, resume, shard).map(|_| ())
     })
 }
 
@@ -657,6 +687,7 @@ fn _gearwhirl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bifurcation, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(map, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add_function(wrap_pyfunction!(lyapunov, m)?)?;
     m.add_function(wrap_pyfunction!(dimension, m)?)?;
     m.add_function(wrap_pyfunction!(embed, m)?)?;

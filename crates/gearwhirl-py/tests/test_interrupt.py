@@ -15,8 +15,10 @@ SCRIPT = textwrap.dedent(
         print("done", done, total, flush=True)
 
     try:
+        # 40 points of 2 000 revolutions on one thread (about a second each): the whole sweep
+        # takes tens of seconds, the stop after SIGINT one point.
         gw.bifurcation(param="s", from_=0.5, to=3.0, steps=40, threads=1, out=sys.argv[1],
-                       set={"integration.transient_revolutions": 20,
+                       set={"integration.transient_revolutions": 1992,
                             "integration.recorded_revolutions": 8},
                        progress=progress)
     except KeyboardInterrupt:
@@ -31,7 +33,10 @@ def test_sigint_stops_sweep_and_keeps_points(tmp_path):
     out = tmp_path / "sweep"
     p = subprocess.Popen([sys.executable, "-c", SCRIPT, str(out)], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, cwd=tmp_path)
-    for line in p.stdout:
+    # readline, not iteration: a file iterator reads ahead and would hide later lines.
+    while True:
+        line = p.stdout.readline()
+        assert line, "the sweep ended before two points were done"
         if line.startswith("done 2 "):
             break
     sent = time.monotonic()

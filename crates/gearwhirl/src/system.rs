@@ -26,6 +26,17 @@ pub enum StateFault {
         /// Eccentricity ratio reached (in units of the radial clearance).
         eccentricity_ratio: f64,
     },
+    /// The film closed inside the model's eccentricity limit: a deformable (Level-2) film whose
+    /// journal pressed the bush until the film thickness reached zero, a state the film law
+    /// cannot carry (it has no contact load). Found by [`DynamicalSystem::explain_fault`]
+    /// from the last admissible state, where otherwise the run would stop on the non-finite
+    /// force it caused.
+    FilmClosed {
+        /// Eccentricity ratio (rigid clearance C = 1) of the first extrapolated state between
+        /// the last admissible one and the failed step at which the film law reported the
+        /// film closed.
+        eccentricity_ratio: f64,
+    },
     /// A component exceeded the divergence bound.
     BeyondBound {
         /// Index of the offending component.
@@ -44,6 +55,12 @@ impl fmt::Display for StateFault {
             StateFault::FilmRupture { eccentricity_ratio } => write!(
                 f,
                 "film thickness reached zero (eccentricity ratio {eccentricity_ratio:.6} >= limit)"
+            ),
+            StateFault::FilmClosed { eccentricity_ratio } => write!(
+                f,
+                "the film closed (the journal reached the bush at eccentricity ratio \
+                 {eccentricity_ratio:.4}, film thickness zero; the film law carries no contact \
+                 load there)"
             ),
             StateFault::BeyondBound {
                 index,
@@ -119,6 +136,21 @@ pub trait DynamicalSystem<const N: usize> {
     /// Default: the full check.
     fn check_step(&self, x: &[f64; N]) -> Result<(), StateFault> {
         self.check_state(x)
+    }
+
+    /// Whether [`Self::explain_fault`] may refine a fault, so that the per-step guard keeps the
+    /// last admissible state (a copy per step; default `false`: no copy).
+    fn explains_faults(&self) -> bool {
+        false
+    }
+
+    /// Refines `fault`, found by [`Self::check_step`] at the end of an output step from time
+    /// `t` to `t + dt` whose start state `last` was admissible; called once, when a run stops,
+    /// and only when [`Self::explains_faults`]. A model whose force law can fail inside its
+    /// state bounds (a closed film) names that cause here instead of the non-finite state it
+    /// left. Default: `fault` unchanged.
+    fn explain_fault(&self, _t: f64, _last: &[f64; N], _dt: f64, fault: StateFault) -> StateFault {
+        fault
     }
 
     /// Which states evolve: `false` marks a state the model holds fixed (its derivative is

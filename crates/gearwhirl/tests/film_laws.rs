@@ -355,3 +355,53 @@ mod gear_pair {
         assert!(e.contains("parameters.bearing_finite_cavitation"), "{e}");
     }
 }
+
+/// A closed Level-2 film is named as such (issue 8: film closure showed as "state component 0
+/// is not finite"). Oracle: the film law's own status. A last admissible state with the journal
+/// at ε = 1.5 (a smooth film is closed there, `average/deformable.rs`) gives `FilmClosed` at
+/// that ε; a slow journal at ε = 0.5 over one output step (2π/600), other faults and the rigid
+/// laws (which never call it) keep the fault as it was.
+#[test]
+fn a_closed_level2_film_is_reported_as_closed() {
+    use gearwhirl::model::bearing::film::{FilmStatus, JournalKinematics};
+    use gearwhirl::model::water_gear_rotor::{index, VELOCITY_OFFSET};
+    use gearwhirl::system::StateFault;
+    let p = Parameters::default();
+    let mut o = Options {
+        film_law: FilmLaw::Level2,
+        ..Options::default()
+    };
+    o.film.rough = None;
+    let m = WaterGearRotor::new(&p, &o, 2.3).unwrap();
+    assert!(m.explains_faults());
+    let level0 = WaterGearRotor::new(&p, &Options::default(), 2.3).unwrap();
+    assert!(!level0.explains_faults());
+    let nan = StateFault::NonFinite { index: 0 };
+    let dt = std::f64::consts::TAU / 600.0;
+    let mut last = [0.0; STATES];
+    last[index::Y_J] = -1.5;
+    let k = JournalKinematics::unit_spin(0.0, -1.5, 0.0, 0.0);
+    assert_eq!(
+        m.station().law().evaluate(&k).status,
+        FilmStatus::OutOfRange
+    );
+    match m.explain_fault(0.0, &last, dt, nan.clone()) {
+        StateFault::FilmClosed { eccentricity_ratio } => {
+            assert_eq!(eccentricity_ratio, 1.5);
+            let text = StateFault::FilmClosed { eccentricity_ratio }.to_string();
+            assert!(text.contains("film closed"), "{text}");
+        }
+        other => panic!("expected FilmClosed, got {other:?}"),
+    }
+    // A slow journal well inside the clearance: the fault stays as it was.
+    last[index::Y_J] = -0.5;
+    last[index::Y_J + VELOCITY_OFFSET] = -0.01;
+    assert_eq!(m.explain_fault(0.0, &last, dt, nan.clone()), nan);
+    let beyond = StateFault::BeyondBound {
+        index: 3,
+        value: 1e9,
+        bound: 1e6,
+    };
+    last[index::Y_J] = -1.5;
+    assert_eq!(m.explain_fault(0.0, &last, dt, beyond.clone()), beyond);
+}

@@ -41,7 +41,7 @@ fn run_of_a_rotor_study_returns_the_manifest_results() {
         out: Some(out.clone()),
         ..Request::default()
     };
-    let s = runner::run(&req, false).unwrap();
+    let s = runner::run(&req, false, None).unwrap();
     assert_eq!(s.out, out);
     assert_eq!(s.results, manifest_results(&out));
     let results = s.results.as_array().unwrap();
@@ -72,7 +72,7 @@ fn run_of_a_gear_pair_study_is_routed_by_its_preset() {
         out: Some(out.clone()),
         ..Request::default()
     };
-    let s = runner::run(&req, false).unwrap();
+    let s = runner::run(&req, false, None).unwrap();
     assert_eq!(s.results, manifest_results(&out));
     assert_eq!(s.results[0]["kind"], "equilibrium-grid");
 }
@@ -88,7 +88,7 @@ fn commands_a_family_does_not_take_are_refused_before_writing() {
         out: Some(out.clone()),
         ..Request::default()
     };
-    match runner::run(&req, false) {
+    match runner::run(&req, false, None) {
         Err(RunError::Input(m)) => {
             assert!(
                 m.contains("reference system") && m.contains("lyapunov"),

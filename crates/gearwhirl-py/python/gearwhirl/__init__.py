@@ -46,6 +46,7 @@ __all__ = [
     "bifurcation",
     "run",
     "map",
+    "merge",
     "lyapunov",
     "dimension",
     "embed",
@@ -161,6 +162,21 @@ def _progress(progress: Progress):
     return progress
 
 
+Shard = Union[str, "tuple[int, int]", None]
+
+
+def _shard(shard: Shard) -> Optional[str]:
+    """``"K/N"`` or ``(K, N)`` as the ``--shard`` text (checked by the native module)."""
+    if shard is None:
+        return None
+    if isinstance(shard, str):
+        return shard
+    if isinstance(shard, (tuple, list)) and len(shard) == 2:
+        k, n = shard
+        return f"{int(k)}/{int(n)}"
+    raise TypeError(f"shard: expected \"K/N\" or (K, N), got {shard!r}")
+
+
 def _call(fn, study: Study, preset, set, out, threads, progress, **kw):
     src = _Source(study, preset)
     cb = _progress(progress)
@@ -258,6 +274,7 @@ def bifurcation(
     resume: bool = False,
     mle: bool = False,
     waterfall: Optional[str] = None,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     out=None,
@@ -269,9 +286,11 @@ def bifurcation(
         _gearwhirl.bifurcation, study, preset, set, out, threads, progress,
         param=param, from_=float(from_), to=float(to), steps=int(steps),
         continuation=continuation, resume=resume, mle=mle, waterfall=waterfall,
+        shard=_shard(shard),
     )
-    r["values"] = np.array([p["value"] for p in r.get("points", [])], dtype=np.float64)
-    r["diagram"] = _diagram(r)
+    if isinstance(r.get("points"), list):  # not for a shard (its summary counts points)
+        r["values"] = np.array([p["value"] for p in r["points"]], dtype=np.float64)
+        r["diagram"] = _diagram(r)
     return r
 
 
@@ -280,13 +299,17 @@ def run(
     *,
     out=None,
     resume: bool = False,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
     progress: Progress = None,
 ) -> Dict[str, Any]:
     """``gearwhirl run STUDY``: every ``[[analysis]]`` of a study, written to ``out``."""
-    return _call(_gearwhirl.run, study, preset, set, out, threads, progress, resume=resume)
+    return _call(
+        _gearwhirl.run, study, preset, set, out, threads, progress,
+        resume=resume, shard=_shard(shard),
+    )
 
 
 def map(
@@ -294,13 +317,32 @@ def map(
     *,
     out=None,
     resume: bool = False,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
     progress: Progress = None,
 ) -> Dict[str, Any]:
     """``gearwhirl map STUDY``: the study's two-parameter maps."""
-    return _call(_gearwhirl.map, study, preset, set, out, threads, progress, resume=resume)
+    return _call(
+        _gearwhirl.map, study, preset, set, out, threads, progress,
+        resume=resume, shard=_shard(shard),
+    )
+
+
+def merge(
+    files, out, *, progress: Progress = None
+) -> Dict[str, Any]:
+    """``gearwhirl merge FILES... --out OUT``: the shard files of one study joined into exactly
+    the single-machine result (data and figures), computing no sweep point."""
+    cb = _progress(progress)
+    try:
+        return _gearwhirl.merge(
+            files=[os.fspath(f) for f in files], out=os.fspath(out), progress=cb
+        )
+    finally:
+        if isinstance(cb, _Tqdm):
+            cb.close()
 
 
 def lyapunov(

@@ -12,7 +12,7 @@ points stay in ``out``; ``resume=True`` reuses them); other commands finish firs
 """
 
 import os
-from typing import Any, Callable, Dict, List, Mapping, Optional, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -23,6 +23,7 @@ Study = Union[str, os.PathLike[str], Mapping[str, Any], None]
 Progress = Union[bool, Callable[[int, int], Any], None]
 PathLike = Union[str, os.PathLike[str], None]
 Result = Dict[str, Any]
+Shard = Union[str, Tuple[int, int], None]
 Float64 = npt.NDArray[np.float64]
 
 def presets() -> List[str]:
@@ -58,6 +59,7 @@ def bifurcation(
     resume: bool = False,
     mle: bool = False,
     waterfall: Optional[str] = None,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     out: PathLike = None,
@@ -77,6 +79,7 @@ def run(
     *,
     out: PathLike = None,
     resume: bool = False,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
@@ -90,12 +93,19 @@ def map(
     *,
     out: PathLike = None,
     resume: bool = False,
+    shard: Shard = None,
     preset: Optional[str] = None,
     set: Optional[Mapping[str, Any]] = None,
     threads: Optional[int] = None,
     progress: Progress = None,
 ) -> Result:
     """``gearwhirl map STUDY``: the study's two-parameter maps (``analyses``, ``out``)."""
+
+def merge(files: Sequence[PathLike], out: PathLike, *, progress: Progress = None) -> Result:
+    """``gearwhirl merge FILES... --out OUT``: shard files (``shard-K-of-N.json``, written by
+    ``run``/``map``/``bifurcation`` with ``shard="K/N"`` or ``(K, N)``) joined into exactly the
+    single-machine result, data and figures; a missing, duplicated or foreign shard is a
+    ``ValueError`` naming it. See ``gearwhirl.dask.run_sharded`` for Dask."""
 
 def lyapunov(
     study: Study = None,

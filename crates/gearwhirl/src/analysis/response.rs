@@ -109,7 +109,7 @@ where
     // and the divergence bound (conditions that persist once reached) every
     // [`DIVERGENCE_CHECK_STRIDE`] steps.
     let mut guard = (
-        StepGuard { system: sys },
+        StepGuard::new(sys),
         Every::new(
             DIVERGENCE_CHECK_STRIDE,
             (

@@ -179,18 +179,43 @@ impl<const N: usize, O: Observer<N>> Observer<N> for Every<O> {
 }
 
 /// Stops the run when the model's per-step check fails ([`DynamicalSystem::check_step`], for
-/// example a film thickness ≤ 0); pair it with a [`ModelGuard`] run less often.
-pub struct StepGuard<'a, S> {
-    /// The model whose per-step check is applied.
-    pub system: &'a S,
+/// example a film thickness ≤ 0); pair it with a [`ModelGuard`] run less often. When the model
+/// [explains faults](DynamicalSystem::explains_faults) the guard keeps the last admissible state
+/// and hands it to [`DynamicalSystem::explain_fault`] at a failure.
+pub struct StepGuard<'a, S, const N: usize> {
+    system: &'a S,
+    keep: bool,
+    last: Option<(f64, [f64; N])>,
 }
 
-impl<S: DynamicalSystem<N>, const N: usize> Observer<N> for StepGuard<'_, S> {
+impl<'a, S: DynamicalSystem<N>, const N: usize> StepGuard<'a, S, N> {
+    /// The guard of `system`.
+    pub fn new(system: &'a S) -> Self {
+        StepGuard {
+            system,
+            keep: system.explains_faults(),
+            last: None,
+        }
+    }
+}
+
+impl<S: DynamicalSystem<N>, const N: usize> Observer<N> for StepGuard<'_, S, N> {
     #[inline]
-    fn observe(&mut self, _n: u64, _t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
+    fn observe(&mut self, _n: u64, t: f64, x: &[f64; N]) -> ControlFlow<StopReason> {
         match self.system.check_step(x) {
-            Ok(()) => ControlFlow::Continue(()),
-            Err(f) => ControlFlow::Break(StopReason::Fault(f)),
+            Ok(()) => {
+                if self.keep {
+                    self.last = Some((t, *x));
+                }
+                ControlFlow::Continue(())
+            }
+            Err(f) => {
+                let f = match &self.last {
+                    Some((t0, x0)) => self.system.explain_fault(*t0, x0, t - t0, f),
+                    None => f,
+                };
+                ControlFlow::Break(StopReason::Fault(f))
+            }
         }
     }
 }

@@ -467,10 +467,11 @@ where
                     }
                     if e.is_nan() {
                         let index = fine.iter().position(|v| !v.is_finite()).unwrap_or(0);
-                        report.status = RunStatus::Diverged {
-                            t,
-                            fault: StateFault::NonFinite { index },
-                        };
+                        let mut fault = StateFault::NonFinite { index };
+                        if sys.explains_faults() {
+                            fault = sys.explain_fault(t, &x, t1 - t, fault);
+                        }
+                        report.status = RunStatus::Diverged { t, fault };
                         break 'steps;
                     }
                     if 4 * n_sub > max_substeps {

@@ -332,6 +332,19 @@ impl<F: FilmForceLaw> Station<F> {
         ))
     }
 
+    /// Whether the film law reports the film at relative journal position `(x, y)` (units of C)
+    /// closed or outside its domain ([`FilmStatus::OutOfRange`](super::bearing::film::FilmStatus))
+    /// for the relative velocity `(vx, vy)`: the cause a closed Level-2 film leaves behind a
+    /// non-finite state ([`crate::system::StateFault::FilmClosed`]).
+    pub fn film_out_of_range(&self, x: f64, y: f64, vx: f64, vy: f64) -> bool {
+        matches!(
+            self.law
+                .evaluate(&JournalKinematics::unit_spin(x, y, vx, vy))
+                .status,
+            super::bearing::film::FilmStatus::OutOfRange
+        )
+    }
+
     /// Housing acceleration along one axis, without gravity:
     /// −(2ξ_b/(α_b s)) v − (c_qC/m_b) v|v| − (κ_1 x + κ_3 x³)/(α_b s²) − (σT/(α_b s)) f.
     #[inline(always)]

@@ -209,6 +209,8 @@ pub struct SweepRequest {
     pub mle: bool,
     /// Gear pair over `pinion_speed_rpm`: also the spectrum cascade of this signal.
     pub waterfall: Option<String>,
+    /// `--shard K/N`: compute only this shard's points (see [`run`]).
+    pub shard: Option<Shard>,
 }
 
 /// A model's Lyapunov exponent (`lyapunov`).
@@ -326,18 +328,29 @@ pub struct RunSummary {
 }
 
 /// `gearwhirl run STUDY`: every `[[analysis]]` of the study file, with figures and a manifest.
-/// `resume` reuses sweep points saved by an interrupted run.
-pub fn run(req: &Request, resume: bool) -> Result<RunSummary, RunError> {
-    match select(req, "run", ROTOR)?.family {
-        FamilyKind::BacklashGearPair => gear_pair::run(req),
-        _ => rotor::run(req, resume),
+/// `resume` reuses sweep points saved by an interrupted run. `shard = Some(K/N)` (`--shard`)
+/// computes only the shard's points of every fresh-start sweep and map and writes
+/// `OUT/shard-K-of-N.json` instead (no figures, no manifest; see [`shard`](mod@shard)); the
+/// water-gear-rotor family only.
+pub fn run(req: &Request, resume: bool, shard: Option<Shard>) -> Result<RunSummary, RunError> {
+    let info = select(req, "run", ROTOR)?;
+    match (info.family, shard) {
+        (FamilyKind::BacklashGearPair, None) => gear_pair::run(req),
+        (FamilyKind::WaterGearRotor, Some(shard)) => {
+            rotor::run_mode(req, resume, shard::SweepMode::Shard(shard))
+        }
+        (_, Some(_)) => Err(refuse_shard(info.name)),
+        (_, None) => rotor::run(req, resume),
     }
 }
 
-/// `gearwhirl map STUDY`: the study's two-parameter maps (seed 000).
-pub fn map(req: &Request, resume: bool) -> Result<RunSummary, RunError> {
+/// `gearwhirl map STUDY`: the study's two-parameter maps (seed 000); `shard` as in [`run`].
+pub fn map(req: &Request, resume: bool, shard: Option<Shard>) -> Result<RunSummary, RunError> {
     select(req, "map", ROTOR)?;
-    rotor::map(req, resume)
+    match shard {
+        Some(shard) => rotor::map_mode(req, resume, shard::SweepMode::Shard(shard)),
+        None => rotor::map(req, resume),
+    }
 }
 
 /// `--shard K/N` for a family whose sweeps keep no point store (refused before computing).
@@ -348,50 +361,23 @@ fn refuse_shard(preset: &str) -> RunError {
     ))
 }
 
-/// [`run`] with `--shard K/N`: `Some(shard)` computes only the shard's points of every
-/// fresh-start sweep and map and writes `OUT/shard-K-of-N.json` (no figures, no manifest;
-/// see [`shard`](mod@shard)); `None` is [`run`].
-pub fn run_sharded(
-    req: &Request,
-    resume: bool,
-    shard: Option<Shard>,
-) -> Result<RunSummary, RunError> {
-    let Some(shard) = shard else {
-        return run(req, resume);
-    };
-    let info = select(req, "run", ROTOR)?;
-    match info.family {
-        FamilyKind::WaterGearRotor => rotor::run_mode(req, resume, shard::SweepMode::Shard(shard)),
-        _ => Err(refuse_shard(info.name)),
-    }
-}
-
-/// [`map`] with `--shard K/N` (see [`run_sharded`]).
-pub fn map_sharded(
-    req: &Request,
-    resume: bool,
-    shard: Option<Shard>,
-) -> Result<RunSummary, RunError> {
-    let Some(shard) = shard else {
-        return map(req, resume);
-    };
-    select(req, "map", ROTOR)?;
-    rotor::map_mode(req, resume, shard::SweepMode::Shard(shard))
-}
-
-/// [`bifurcation`] with `--shard K/N` (see [`run_sharded`]); a continuation sweep is refused
-/// (a branch is serial).
-pub fn bifurcation_sharded(
-    req: &Request,
-    s: &SweepRequest,
-    shard: Option<Shard>,
-) -> Result<(), RunError> {
-    let Some(shard) = shard else {
-        return bifurcation(req, s);
-    };
+/// `gearwhirl bifurcation`: a one-parameter sweep sampled on the family's section.
+/// `s.shard` as in [`run`]; a sharded continuation sweep is refused (a branch is serial).
+pub fn bifurcation(req: &Request, s: &SweepRequest) -> Result<(), RunError> {
     let info = select(req, "bifurcation", ROTOR)?;
-    match info.family {
-        FamilyKind::WaterGearRotor => rotor::bifurcation_mode(
+    match (info.family, s.shard) {
+        (FamilyKind::BacklashGearPair, None) => gear_pair_chaos::bifurcation(
+            req,
+            &s.param,
+            s.from,
+            s.to,
+            s.steps,
+            s.continuation,
+            s.resume,
+            s.mle,
+            s.waterfall.as_deref(),
+        ),
+        (FamilyKind::WaterGearRotor, Some(shard)) => rotor::bifurcation_mode(
             req,
             &s.param,
             s.from,
@@ -403,25 +389,8 @@ pub fn bifurcation_sharded(
             s.waterfall.as_deref(),
             shard::SweepMode::Shard(shard),
         ),
-        _ => Err(refuse_shard(info.name)),
-    }
-}
-
-/// `gearwhirl bifurcation`: a one-parameter sweep sampled on the family's section.
-pub fn bifurcation(req: &Request, s: &SweepRequest) -> Result<(), RunError> {
-    match select(req, "bifurcation", ROTOR)?.family {
-        FamilyKind::BacklashGearPair => gear_pair_chaos::bifurcation(
-            req,
-            &s.param,
-            s.from,
-            s.to,
-            s.steps,
-            s.continuation,
-            s.resume,
-            s.mle,
-            s.waterfall.as_deref(),
-        ),
-        _ => rotor::bifurcation(
+        (_, Some(_)) => Err(refuse_shard(info.name)),
+        (_, None) => rotor::bifurcation(
             req,
             &s.param,
             s.from,

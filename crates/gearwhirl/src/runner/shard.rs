@@ -312,14 +312,20 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
             ));
         }
     }
-    let missing: Vec<String> = (1..=n)
-        .filter(|k| !seen.contains_key(k))
-        .map(|k| k.to_string())
-        .collect();
-    if !missing.is_empty() {
+    // At most 10 missing shards are named (a forged N of 10¹⁸ must not be enumerated).
+    let absent = n - seen.len();
+    if absent > 0 {
+        let mut missing: Vec<String> = (1..=n)
+            .filter(|k| !seen.contains_key(k))
+            .take(10)
+            .map(|k| k.to_string())
+            .collect();
+        if absent > missing.len() {
+            missing.push(format!("and {} more", absent - missing.len()));
+        }
         return bad(format!(
             "shard{} {} of {n} missing (expected shard-K-of-{n}.json for every K from 1 to {n})",
-            if missing.len() > 1 { "s" } else { "" },
+            if absent > 1 { "s" } else { "" },
             missing.join(", ")
         ));
     }
@@ -334,6 +340,19 @@ pub fn check_shards(shards: &[(PathBuf, ShardFile)]) -> Result<(), RunError> {
         ));
     }
     for (j, sweep) in first.sweeps.iter().enumerate() {
+        // The points the shards hold must number the sweep's total before a table of that size
+        // is made (a forged total cannot make the merge allocate more than the files hold).
+        let held: usize = shards
+            .iter()
+            .map(|(_, s)| s.sweeps.get(j).map_or(0, |w| w.points.len()))
+            .sum();
+        if held != sweep.total {
+            return bad(format!(
+                "sweep `{}`: the shards hold {held} points, the sweep has {} (every point must be \
+                 in exactly one shard)",
+                sweep.name, sweep.total
+            ));
+        }
         let mut covered = vec![0usize; sweep.total];
         for (path, s) in shards {
             let Some(own) = s.sweeps.get(j).filter(|w| {
@@ -510,6 +529,45 @@ mod tests {
         assert_eq!(run(a), run(b));
         assert_ne!(run(a), run(&c));
         assert_ne!(run(a), study_fingerprint(&study(a).raw, &ShardCommand::Map));
+    }
+
+    /// Forged sizes cannot make the check allocate or loop beyond the files' contents: an N of
+    /// 2⁶⁰ names ten missing shards and counts the rest; a sweep total of 2⁶⁰ with no points
+    /// is refused by its point count before any table of that size is made.
+    #[test]
+    fn check_shards_is_bounded_by_the_files_not_by_forged_sizes() {
+        let forged = |shards: usize, total: usize| ShardFile {
+            format: SHARD_FORMAT.into(),
+            gearwhirl_version: "0".into(),
+            fingerprint: "00".into(),
+            shard: 1,
+            shards,
+            command: ShardCommand::Run,
+            study_toml: String::new(),
+            sweeps: vec![ShardSweep {
+                name: "up".into(),
+                kind: "bifurcation".into(),
+                fingerprint: "00".into(),
+                total,
+                indices: vec![],
+                points: vec![],
+            }],
+        };
+        let f = PathBuf::from("forged.json");
+        let e = check_shards(&[(f.clone(), forged(1 << 60, 3))])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("shards 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, and 1152921504606846965 more"),
+            "{e}"
+        );
+        let e = check_shards(&[(f, forged(1, 1 << 60))])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("the shards hold 0 points, the sweep has 1152921504606846976"),
+            "{e}"
+        );
     }
 
     /// Canonical JSON sorts keys at every level.
