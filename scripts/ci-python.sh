@@ -2,12 +2,13 @@
 # Builds the Python module (crates/gearwhirl-py) as a wheel, installs it in a fresh venv and
 # runs its pytest suite against the release `gearwhirl` binary.
 #
-# Cost: the wheel is built with the release profile into the workspace's target/ (the py crate
-# is its own Cargo workspace but shares CARGO_TARGET_DIR and the workspace's locked versions),
-# so after `cargo build --release -p gearwhirl-cli` (as .ci/run does) only pyo3, numpy and the
-# binding itself are compiled. Not `--locked`: when the library gains a dependency, cargo adds
-# just that package to crates/gearwhirl-py/Cargo.lock instead of failing (commit the update).
-# Measured on the shared 2-core machine: about 2.5 min with pyo3 and numpy compiled from scratch.
+# Cost: the wheel is built into the workspace's target/ (the py crate is its own Cargo workspace
+# but shares CARGO_TARGET_DIR and the workspace's locked versions; gearwhirl-cli's Cargo.toml
+# aligns the features of the shared dependencies), so after .ci/run's builds the shared
+# registry crates are reused; gearwhirl itself is compiled again (cargo hashes a path package
+# relative to its workspace root). Not `--locked`: when the library gains a dependency, cargo
+# adds just that package to crates/gearwhirl-py/Cargo.lock instead of failing (commit the
+# update).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -30,9 +31,12 @@ cargo fmt --manifest-path crates/gearwhirl-py/Cargo.toml -- --check
 echo "== the CLI the tests compare with (a no-op after .ci/run's release build)"
 cargo build --release -p gearwhirl-cli
 
-echo "== wheel (maturin build --release)"
+# The library is compiled in 16 code units here (not 1): quicker on 2 cores, and the numbers do
+# not depend on it (no fast-math; the parity tests compare with the release CLI bit for bit).
+# Wheels for use (README) and scripts/bench-python.sh build with the plain release profile.
+echo "== wheel (maturin build --release, the library in 16 code units)"
 (cd crates/gearwhirl-py && "$venv/bin/maturin" build --release -o "$wheels" \
-  -i "$venv/bin/python")
+  -i "$venv/bin/python" --config 'profile.release.package.gearwhirl.codegen-units=16')
 "$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall "$wheels"/gearwhirl-*.whl
 
 echo "== pytest"

@@ -15,8 +15,8 @@ Cases (all isoviscous, mu = 0.02 Pa s, R = 50 mm, C = 100 um, 3000 rpm):
    and 180 x 20) for L/D = 1 at the Raimondi-Boyd S = 0.121 (eps = 0.6).
 3. Two-axial-groove bearing of Lund & Thomsen (1978), L/D = 0.5, S = 0.580 and L/D = 1,
    S = 0.235: ROSS `PlainJournal` with two 160-degree pads (grooves at 0 and 180 deg, load
-   -y), 60 cells per pad x 10; gearwhirl with two 20-degree grooves (+ one node spacing, see
-   crates/gearwhirl/src/model/bearing/finite/published_tests.rs), Swift-Stieber, 720 x 20.
+   -y), 60 cells per pad x 10; gearwhirl with two 20-degree grooves (edges at the exact angle,
+   as in crates/gearwhirl/src/model/bearing/finite/published_tests.rs), Swift-Stieber, 720 x 20.
 
 Prints, per case, S, attitude angle, coefficients (load frame, dimensionless) and the wall
 time of each solver. Times are wall-clock of one call (ROSS) and the CLI's
@@ -320,7 +320,9 @@ def main():
             print(f"              K {fmt(kl)}   B {fmt(cl)}")
         if exe:
             n = 720
-            width = 20.0 + 360.0 / n
+            # True 20-degree grooves: their edges are cut cells at the exact angle
+            # (docs/theory-bearing.md 1.3a), as in published_tests.rs.
+            width = 20.0
             try:
                 v = gw_run(
                     exe,
@@ -329,8 +331,6 @@ def main():
                     ),
                 )
             except RuntimeError as e:
-                # The CLI's Newton (tolerance 1e-6) can stop on the groove-edge force
-                # staircase; published_tests.rs uses 3e-3 (see its docs).
                 print(f"   gearwhirl {n}x20: {e}")
                 continue
             op = v.get("operating_point", v)

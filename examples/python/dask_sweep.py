@@ -21,41 +21,48 @@ from dask.distributed import Client, LocalCluster
 
 import gearwhirl.dask as gwd
 
-here = os.path.dirname(os.path.abspath(__file__))
-study = os.path.join(here, "..", "quick-speed-sweep.toml")
+HERE = os.path.dirname(os.path.abspath(__file__))
+STUDY = os.path.join(HERE, "..", "quick-speed-sweep.toml")
+QUICK = os.environ.get("GEARWHIRL_EXAMPLE_QUICK") == "1"
 
-ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-ap.add_argument("scheduler", nargs="?", help="address of a running dask scheduler")
-ap.add_argument("--shards", type=int, default=6, help="number of shards (tasks), default 6")
-ap.add_argument("--out", default=os.path.join("gearwhirl-out", "python-dask-sweep"))
-args = ap.parse_args()
 
-sets = {}
-if os.environ.get("GEARWHIRL_EXAMPLE_QUICK") == "1":
-    sets = {
-        "integration.transient_revolutions": 20,
-        "integration.recorded_revolutions": 8,
-    }
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scheduler", nargs="?", help="address of a running dask scheduler")
+    ap.add_argument("--shards", type=int, default=6, help="number of shards (tasks), default 6")
+    ap.add_argument("--out", default=os.path.join("gearwhirl-out", "python-dask-sweep"))
+    args = ap.parse_args()
 
-if args.scheduler:
-    client, cluster = Client(args.scheduler), None
-else:
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None)
-    client = Client(cluster)
-try:
-    start = time.perf_counter()
-    with open(study, encoding="utf-8") as f:
+    with open(STUDY, encoding="utf-8") as f:
         text = f.read()
-    if os.environ.get("GEARWHIRL_EXAMPLE_QUICK") == "1":
+    sets = {}
+    if QUICK:
         text = text.replace("steps = 121", "steps = 13")
-    r = gwd.run_sharded(
-        client, text, shards=args.shards, out=args.out, set=sets, threads=1,
-        progress=lambda done, total: print(f"shard {done}/{total} finished", flush=True),
-    )
-    print(f"merged {args.shards} shards into {args.out} in {time.perf_counter() - start:.1f} s")
-    for a in r.get("analyses", []):
-        print(" ", a.get("kind"), a.get("name", ""), "->", ", ".join(a.get("files", [])[:4]))
-finally:
-    client.close()
-    if cluster is not None:
-        cluster.close()
+        sets = {"integration.transient_revolutions": 20, "integration.recorded_revolutions": 8}
+
+    if args.scheduler:
+        client, cluster = Client(args.scheduler), None
+    else:
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        start = time.perf_counter()
+        r = gwd.run_sharded(
+            client, text, shards=args.shards, out=args.out, set=sets, threads=1,
+            progress=lambda done, total: print(f"shard {done}/{total} finished", flush=True),
+        )
+        took = time.perf_counter() - start
+        print(f"merged {args.shards} shards into {args.out} in {took:.1f} s")
+        for a in r.get("analyses", []):
+            print(f"  {a.get('kind')} {a.get('name', '')}: {len(a.get('points', []))} points, "
+                  f"{a.get('failures', 0)} not ok")
+        print("  files:", ", ".join(sorted(os.listdir(args.out))))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+# The guard matters: LocalCluster starts its workers by re-importing this file.
+if __name__ == "__main__":
+    main()

@@ -3,20 +3,16 @@
 //! figure file; the manifest and the point files differ only in wall times and the command
 //! line; bad shard sets and bad `--shard` values are refused.
 
+mod common;
+
+use common::{assert_same_output, bin, files, s, without_wall_times};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearwhirl"))
-}
+use std::process::Output;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearwhirl-shard-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::tmp("shard", name)
 }
 
 fn run(args: &[&str]) -> Output {
@@ -34,10 +30,6 @@ fn ok(args: &[&str]) -> Output {
     o
 }
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 /// Tiny sweeps: 10 transient and 5 recorded revolutions per point.
 const FAST: [&str; 4] = [
     "--set",
@@ -45,68 +37,6 @@ const FAST: [&str; 4] = [
     "--set",
     "integration.recorded_revolutions=5",
 ];
-
-/// Every file below `dir`, relative.
-fn files(dir: &Path) -> BTreeSet<PathBuf> {
-    let mut out = BTreeSet::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.strip_prefix(dir).unwrap().to_path_buf());
-            }
-        }
-    }
-    out
-}
-
-/// Removes every `wall_seconds` key, at any depth.
-fn without_wall_times(v: &mut Value) {
-    match v {
-        Value::Object(m) => {
-            m.remove("wall_seconds");
-            m.values_mut().for_each(without_wall_times);
-        }
-        Value::Array(a) => a.iter_mut().for_each(without_wall_times),
-        _ => {}
-    }
-}
-
-/// The merged folder equals the unsharded one: the same files; every data file and figure
-/// (CSV, NPY, PNG, SVG, TXT) identical bytes; every point JSON identical but for its
-/// `wall_seconds`; the manifest identical but for the wall times and the command line
-/// (`arguments`). Returns the number of files compared byte for byte.
-fn assert_same_output(whole: &Path, merged: &Path) -> usize {
-    let (a, b) = (files(whole), files(merged));
-    assert_eq!(a, b, "the same files");
-    let mut bytes = 0;
-    for f in &a {
-        let (x, y) = (
-            std::fs::read(whole.join(f)).unwrap(),
-            std::fs::read(merged.join(f)).unwrap(),
-        );
-        let name = f.to_str().unwrap();
-        if name.ends_with(".json") {
-            let mut x: Value = serde_json::from_slice(&x).unwrap();
-            let mut y: Value = serde_json::from_slice(&y).unwrap();
-            if name == "manifest.json" {
-                for m in [&mut x, &mut y] {
-                    m.as_object_mut().unwrap().remove("arguments");
-                }
-            }
-            without_wall_times(&mut x);
-            without_wall_times(&mut y);
-            assert_eq!(x, y, "{name} differs beyond wall times");
-        } else {
-            assert!(x == y, "{name} differs");
-            bytes += 1;
-        }
-    }
-    bytes
-}
 
 /// Runs `args` once whole into `dir/whole` and as 3 shards into `dir/shard-K`, merges the
 /// shards (given in a shuffled order) into `dir/merged` and compares; returns the shard files.

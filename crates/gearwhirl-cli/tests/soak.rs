@@ -7,25 +7,15 @@
 //! lands, and the kill moments follow observed progress (point files), so the tests pass
 //! under any machine load.
 
-use serde_json::Value;
-use std::collections::BTreeSet;
+mod common;
+
+use common::{bin, json_content, s};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearwhirl"))
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearwhirl-soak-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    common::tmp("soak", name)
 }
 
 /// Number of sweep values (the brief's 12-point speed sweep).
@@ -94,67 +84,10 @@ fn assert_ok(o: &Output, what: &str) {
     );
 }
 
-/// Every file below `dir`, relative.
-fn files(dir: &Path) -> BTreeSet<PathBuf> {
-    let mut out = BTreeSet::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.strip_prefix(dir).unwrap().to_path_buf());
-            }
-        }
-    }
-    out
-}
-
-/// Removes every `wall_seconds` key, at any depth.
-fn without_wall_times(v: &mut Value) {
-    match v {
-        Value::Object(m) => {
-            m.remove("wall_seconds");
-            m.values_mut().for_each(without_wall_times);
-        }
-        Value::Array(a) => a.iter_mut().for_each(without_wall_times),
-        _ => {}
-    }
-}
-
-/// A JSON file's content without wall times (and, for the manifest, the command line).
-fn json_content(path: &Path) -> Value {
-    let mut v: Value = serde_json::from_slice(&std::fs::read(path).unwrap())
-        .unwrap_or_else(|e| panic!("{} does not parse: {e}", path.display()));
-    if path.file_name().unwrap() == "manifest.json" {
-        v.as_object_mut().unwrap().remove("arguments");
-    }
-    without_wall_times(&mut v);
-    v
-}
-
-/// `got` equals the uninterrupted `whole`: the same files (no stale temporary file left),
-/// identical bytes for every data file and figure, identical JSON but for wall times.
-/// Returns the number of files compared byte for byte.
+/// `got` equals the uninterrupted `whole` ([`common::assert_same_output`]), with at least the
+/// CSV and the NPY compared byte for byte. Returns the number of files so compared.
 fn assert_same_output(whole: &Path, got: &Path) -> usize {
-    let (a, b) = (files(whole), files(got));
-    assert_eq!(a, b, "the same files");
-    let mut bytes = 0;
-    for f in &a {
-        let name = f.to_str().unwrap();
-        if name.ends_with(".json") {
-            assert_eq!(
-                json_content(&whole.join(f)),
-                json_content(&got.join(f)),
-                "{name} differs beyond wall times"
-            );
-        } else {
-            let same = std::fs::read(whole.join(f)).unwrap() == std::fs::read(got.join(f)).unwrap();
-            assert!(same, "{name} differs");
-            bytes += 1;
-        }
-    }
+    let bytes = common::assert_same_output(whole, got);
     assert!(
         bytes >= 2,
         "CSV and NPY compared byte for byte ({bytes} files)"

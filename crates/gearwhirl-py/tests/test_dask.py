@@ -137,3 +137,29 @@ def test_dask_bad_input_is_refused(tmp_path, client):
             set={"parameters.radial_clearance_m": -1.0},
         )
     assert not (tmp_path / "bad").exists()
+
+
+def test_dask_example_script_runs(tmp_path):
+    """examples/python/dask_sweep.py (quick form: 13 points, 3 shards on its own LocalCluster)
+    writes the merged sweep; its CSV equals a single-machine run of the same quick study."""
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[3]
+    out = tmp_path / "example"
+    env = dict(os.environ, GEARWHIRL_EXAMPLE_QUICK="1")
+    p = subprocess.run(
+        [sys.executable, str(root / "examples" / "python" / "dask_sweep.py"), "--shards", "3",
+         "--out", str(out)],
+        capture_output=True, text=True, env=env, cwd=tmp_path, timeout=600,
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "merged 3 shards" in p.stdout
+    text = (root / "examples" / "quick-speed-sweep.toml").read_text().replace(
+        "steps = 121", "steps = 13"
+    )
+    gw.run(text, out=tmp_path / "whole", set={
+        "integration.transient_revolutions": 20, "integration.recorded_revolutions": 8,
+    })
+    for f in ["bifurcation-s.csv", "bifurcation-s.npy", "bifurcation-s.png"]:
+        assert (out / f).read_bytes() == (tmp_path / "whole" / f).read_bytes(), f

@@ -498,6 +498,66 @@ where
     report
 }
 
+/// Replays classical RK4 over `[t, t + dt]` from `last` in 1, 2, 4, …, 64 equal sub-steps and
+/// returns the first value `probe` gives at a stage state (in that order: each sub-step count,
+/// each step, the four stage states), or `None`. The stage states are those the integrators of
+/// this module evaluate for each sub-step count they may have used, so a fault a model can only
+/// see inside a step (a closed film at a stage state that left a NaN) is found where it
+/// happened. A replay stops at a non-finite state. For [`DynamicalSystem::explain_fault`]: called
+/// once, when a run has failed; it allocates nothing.
+pub fn find_at_stage_states<S, const N: usize, T>(
+    sys: &S,
+    t: f64,
+    last: &[f64; N],
+    dt: f64,
+    mut probe: impl FnMut(&[f64; N]) -> Option<T>,
+) -> Option<T>
+where
+    S: DynamicalSystem<N> + ?Sized,
+{
+    let axpy = |z: &[f64; N], a: f64, k: &[f64; N]| {
+        let mut o = *z;
+        for i in 0..N {
+            o[i] += a * k[i];
+        }
+        o
+    };
+    for m in [1u32, 2, 4, 8, 16, 32, 64] {
+        let h = dt / m as f64;
+        let mut z = *last;
+        for j in 0..m {
+            let tj = t + h * j as f64;
+            let (mut k1, mut k2, mut k3, mut k4) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+            if let Some(v) = probe(&z) {
+                return Some(v);
+            }
+            sys.rhs(tj, &z, &mut k1);
+            let z2 = axpy(&z, 0.5 * h, &k1);
+            if let Some(v) = probe(&z2) {
+                return Some(v);
+            }
+            sys.rhs(tj + 0.5 * h, &z2, &mut k2);
+            let z3 = axpy(&z, 0.5 * h, &k2);
+            if let Some(v) = probe(&z3) {
+                return Some(v);
+            }
+            sys.rhs(tj + 0.5 * h, &z3, &mut k3);
+            let z4 = axpy(&z, h, &k3);
+            if let Some(v) = probe(&z4) {
+                return Some(v);
+            }
+            sys.rhs(tj + h, &z4, &mut k4);
+            for i in 0..N {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            if !z.iter().all(|v| v.is_finite()) {
+                break;
+            }
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

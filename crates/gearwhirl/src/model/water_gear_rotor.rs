@@ -1222,64 +1222,17 @@ impl<F: FilmForceLaw + Clone> DynamicalSystem<STATES> for WaterGearRotor<F> {
         if !matches!(fault, StateFault::NonFinite { .. }) {
             return fault;
         }
-        let closed = |z: &[f64; STATES]| -> Option<f64> {
+        crate::integrate::rk4::find_at_stage_states(self, t, last, dt, |z| {
             let (x, y) = (z[X_J] - z[X_B], z[Y_J] - z[Y_B]);
             let v = VELOCITY_OFFSET;
             let (vx, vy) = (z[X_J + v] - z[X_B + v], z[Y_J + v] - z[Y_B + v]);
             self.station
                 .film_out_of_range(x, y, vx, vy)
                 .then(|| x.hypot(y))
-        };
-        let axpy = |z: &[f64; STATES], a: f64, k: &[f64; STATES]| {
-            let mut o = *z;
-            for i in 0..STATES {
-                o[i] += a * k[i];
-            }
-            o
-        };
-        for m in [1u32, 2, 4, 8, 16, 32, 64] {
-            let h = dt / m as f64;
-            let mut z = *last;
-            for j in 0..m {
-                let tj = t + h * j as f64;
-                let (mut k1, mut k2, mut k3, mut k4) =
-                    ([0.0; STATES], [0.0; STATES], [0.0; STATES], [0.0; STATES]);
-                if let Some(e) = closed(&z) {
-                    return StateFault::FilmClosed {
-                        eccentricity_ratio: e,
-                    };
-                }
-                self.rhs(tj, &z, &mut k1);
-                let z2 = axpy(&z, 0.5 * h, &k1);
-                if let Some(e) = closed(&z2) {
-                    return StateFault::FilmClosed {
-                        eccentricity_ratio: e,
-                    };
-                }
-                self.rhs(tj + 0.5 * h, &z2, &mut k2);
-                let z3 = axpy(&z, 0.5 * h, &k2);
-                if let Some(e) = closed(&z3) {
-                    return StateFault::FilmClosed {
-                        eccentricity_ratio: e,
-                    };
-                }
-                self.rhs(tj + 0.5 * h, &z3, &mut k3);
-                let z4 = axpy(&z, h, &k3);
-                if let Some(e) = closed(&z4) {
-                    return StateFault::FilmClosed {
-                        eccentricity_ratio: e,
-                    };
-                }
-                self.rhs(tj + h, &z4, &mut k4);
-                for i in 0..STATES {
-                    z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-                if !z.iter().all(|v| v.is_finite()) {
-                    break;
-                }
-            }
-        }
-        fault
+        })
+        .map_or(fault, |eccentricity_ratio| StateFault::FilmClosed {
+            eccentricity_ratio,
+        })
     }
 
     #[inline]

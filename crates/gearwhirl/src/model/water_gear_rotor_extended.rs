@@ -631,6 +631,34 @@ impl<L: Layout, const N: usize, F: FilmForceLaw + Clone> DynamicalSystem<N>
         }
     }
 
+    /// Films that may close inside the eccentricity limit (Level 2) are explained.
+    fn explains_faults(&self) -> bool {
+        self.base.station().eccentricity_limit_squared() > 1.0
+    }
+
+    /// As the base model ([`WaterGearRotor`](super::water_gear_rotor::WaterGearRotor)'s
+    /// `explain_fault`): a non-finite state is [`StateFault::FilmClosed`] when film 1 or (V3)
+    /// film 2 is out of range at a stage state of RK4 over the step.
+    fn explain_fault(&self, t: f64, last: &[f64; N], dt: f64, fault: StateFault) -> StateFault {
+        use super::water_gear_rotor::index::*;
+        if !matches!(fault, StateFault::NonFinite { .. }) {
+            return fault;
+        }
+        let v = L::DOF;
+        let closed = |station: &super::rotor_components::Station<F>, z: &[f64; N], b: usize| {
+            let (x, y) = (z[b + 2] - z[b], z[b + 3] - z[b + 1]);
+            let (vx, vy) = (z[b + 2 + v] - z[b + v], z[b + 3 + v] - z[b + 1 + v]);
+            station.film_out_of_range(x, y, vx, vy).then(|| x.hypot(y))
+        };
+        crate::integrate::rk4::find_at_stage_states(self, t, last, dt, |z| {
+            closed(self.base.station(), z, X_B)
+                .or_else(|| L::STATION2.and_then(|b| closed(&self.station2, z, b)))
+        })
+        .map_or(fault, |eccentricity_ratio| StateFault::FilmClosed {
+            eccentricity_ratio,
+        })
+    }
+
     /// Non-finite components, then film rupture at film 1 and (with V3) film 2.
     fn check_state(&self, z: &[f64; N]) -> Result<(), StateFault> {
         use super::water_gear_rotor::index::*;

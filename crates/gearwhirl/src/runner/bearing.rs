@@ -9,12 +9,12 @@
 
 use super::output::OutDir;
 use super::{Request, RunError};
-use crate::model::bearing::finite::study::{BearingStudy, PRESET};
+use crate::model::bearing::finite::study::{BearingStudy, BushCoefficients, PRESET};
 use crate::model::bearing::finite::{
-    design_point, dynamic_coefficients, solve_elastic_equilibrium, solve_equilibrium,
-    BearingCoefficients, BushModel, Cavitation, DesignPoint, ElasticReport, ElasticSolver,
-    EquilibriumSettings, FilmModel, JournalBearing, JournalState, PerturbationSteps, ReynoldsError,
-    ReynoldsWorkspace, StaticSolution,
+    compliant_coefficients, design_point, dynamic_coefficients, solve_elastic_equilibrium,
+    solve_equilibrium, BearingCoefficients, BushModel, Cavitation, DesignPoint, ElasticReport,
+    ElasticSolver, EquilibriumSettings, FilmModel, JournalBearing, JournalState, PerturbationSteps,
+    ReynoldsError, ReynoldsWorkspace, StaticSolution,
 };
 use gearwhirl_plot::{Figure, Panel, Series, Style};
 use serde_json::{json, Value};
@@ -256,13 +256,25 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
         study.bearing.length_to_diameter,
         |i, j| ws.contact_pressure_pa(i, j),
     );
-    let coefficients = dynamic_coefficients(
-        &mut ws,
-        &bearing,
-        &state,
-        cavitation,
-        PerturbationSteps::default(),
-    )
+    let coefficients = match elastic.as_mut() {
+        Some(solver) if study.bush.coefficients == BushCoefficients::Compliant => {
+            compliant_coefficients(
+                &mut ws,
+                solver,
+                &bearing,
+                &state,
+                cavitation,
+                PerturbationSteps::default(),
+            )
+        }
+        _ => dynamic_coefficients(
+            &mut ws,
+            &bearing,
+            &state,
+            cavitation,
+            PerturbationSteps::default(),
+        ),
+    }
     .map_err(solver_error)?;
     let mut v = solution_json(&sol, &coefficients, residual);
     v["preset"] = json!(PRESET);
@@ -290,7 +302,7 @@ pub fn bearing(args: &Request) -> Result<(), RunError> {
             "relaxation": study.bush.relaxation,
             "tolerance": study.bush.tolerance,
             "winkler_compliance_m_per_pa": bush.material.winkler_compliance(),
-            "coefficients": "stiffness and damping with the converged deformation frozen",
+            "coefficients": study.bush.coefficients.name(),
         });
         v["max_deformation_m"] = json!(r.max_deformation_m);
         v["bush_iterations"] = json!(r.iterations);

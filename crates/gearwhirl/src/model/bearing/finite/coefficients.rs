@@ -7,6 +7,7 @@
 //! K = kC/W, B = cC|ω|/W. Each perturbed solve restarts from the base pressure field (warm
 //! start), so the eight solves cost a fraction of a cold one each.
 
+use super::elastic::ElasticSolver;
 use super::solver::{ReynoldsWorkspace, StaticSolution};
 use super::{Cavitation, JournalBearing, JournalState, ReynoldsError};
 use crate::error::InputError;
@@ -72,16 +73,8 @@ pub(crate) fn rotate(a: [[f64; 2]; 2], u: [f64; 2], v: [f64; 2]) -> [[f64; 2]; 2
     out
 }
 
-/// The eight stiffness and damping coefficients at `state` (its velocity is the base of the
-/// velocity perturbation, normally zero). Nine solves: base, ±x, ±y, ±ẋ, ±ẏ. Requires
-/// ω ≠ 0 (the dimensionless damping uses |ω|).
-pub fn dynamic_coefficients(
-    ws: &mut ReynoldsWorkspace,
-    bearing: &JournalBearing,
-    state: &JournalState,
-    cavitation: Cavitation,
-    steps: PerturbationSteps,
-) -> Result<BearingCoefficients, ReynoldsError> {
+/// Checks the speed and the steps of a coefficient computation.
+fn check_request(state: &JournalState, steps: PerturbationSteps) -> Result<(), ReynoldsError> {
     if !(state.omega_rad_s.is_finite() && state.omega_rad_s != 0.0) {
         return Err(InputError::range(
             "state.omega_rad_s",
@@ -98,12 +91,22 @@ pub fn dynamic_coefficients(
             return Err(InputError::range(name, v, "(0, 0.1)").into());
         }
     }
-    let base = ws.solve(bearing, state, cavitation)?;
-    ws.save_pressure();
-    let c = bearing.radial_clearance_m;
-    let w_abs = state.omega_rad_s.abs();
+    Ok(())
+}
+
+/// A 2 × 2 coefficient matrix, rows and columns x then y.
+type Matrix2 = [[f64; 2]; 2];
+
+/// Central differences k_ij = −∂F_i/∂q_j, c_ij = −∂F_i/∂q̇_j of `force` (N) around `state`,
+/// in N/m and N·s/m: the position in units of C (`c` m), the velocity in m/s.
+fn central_differences(
+    state: &JournalState,
+    steps: PerturbationSteps,
+    c: f64,
+    mut force: impl FnMut(&JournalState) -> Result<[f64; 2], ReynoldsError>,
+) -> Result<(Matrix2, Matrix2), ReynoldsError> {
     let dq = steps.position * c;
-    let dv = steps.velocity * c * w_abs;
+    let dv = steps.velocity * c * state.omega_rad_s.abs();
     let mut k = [[0.0; 2]; 2];
     let mut d = [[0.0; 2]; 2];
     for j in 0..2 {
@@ -111,10 +114,7 @@ pub fn dynamic_coefficients(
         let mut minus = *state;
         plus.position[j] += steps.position;
         minus.position[j] -= steps.position;
-        ws.restore_pressure();
-        let fp = ws.solve(bearing, &plus, cavitation)?.force_n;
-        ws.restore_pressure();
-        let fm = ws.solve(bearing, &minus, cavitation)?.force_n;
+        let (fp, fm) = (force(&plus)?, force(&minus)?);
         for i in 0..2 {
             k[i][j] = -(fp[i] - fm[i]) / (2.0 * dq);
         }
@@ -122,15 +122,24 @@ pub fn dynamic_coefficients(
         let mut minus = *state;
         plus.velocity_m_s[j] += dv;
         minus.velocity_m_s[j] -= dv;
-        ws.restore_pressure();
-        let fp = ws.solve(bearing, &plus, cavitation)?.force_n;
-        ws.restore_pressure();
-        let fm = ws.solve(bearing, &minus, cavitation)?.force_n;
+        let (fp, fm) = (force(&plus)?, force(&minus)?);
         for i in 0..2 {
             d[i][j] = -(fp[i] - fm[i]) / (2.0 * dv);
         }
     }
-    ws.restore_pressure();
+    Ok((k, d))
+}
+
+/// The coefficients in both frames, dimensional and dimensionless, from the bearing-frame
+/// `k` and `d` at the static solution `base`.
+fn assemble(
+    base: StaticSolution,
+    k: [[f64; 2]; 2],
+    d: [[f64; 2]; 2],
+    state: &JournalState,
+    c: f64,
+) -> BearingCoefficients {
+    let w_abs = state.omega_rad_s.abs();
     let sgn = state.omega_rad_s.signum();
     let (sa, ca) = base.load_angle_rad.sin_cos();
     let u = [ca, sa];
@@ -139,7 +148,7 @@ pub fn dynamic_coefficients(
     let dl = rotate(d, u, v);
     let w = base.load_n;
     let scale = |a: [[f64; 2]; 2], f: f64| a.map(|row| row.map(|x| x * f));
-    Ok(BearingCoefficients {
+    BearingCoefficients {
         base,
         stiffness_n_per_m: k,
         damping_n_s_per_m: d,
@@ -149,5 +158,77 @@ pub fn dynamic_coefficients(
         damping_dimensionless: scale(d, c * w_abs / w),
         stiffness_dimensionless_load_frame: scale(kl, c / w),
         damping_dimensionless_load_frame: scale(dl, c * w_abs / w),
-    })
+    }
+}
+
+/// The eight stiffness and damping coefficients at `state` (its velocity is the base of the
+/// velocity perturbation, normally zero). Nine solves: base, ±x, ±y, ±ẋ, ±ẏ. Requires
+/// ω ≠ 0 (the dimensionless damping uses |ω|). A deformation set on `ws` (an elastic bush)
+/// is held *frozen* in every perturbed solve; [`compliant_coefficients`] lets it follow.
+pub fn dynamic_coefficients(
+    ws: &mut ReynoldsWorkspace,
+    bearing: &JournalBearing,
+    state: &JournalState,
+    cavitation: Cavitation,
+    steps: PerturbationSteps,
+) -> Result<BearingCoefficients, ReynoldsError> {
+    check_request(state, steps)?;
+    let base = ws.solve(bearing, state, cavitation)?;
+    ws.save_pressure();
+    let c = bearing.radial_clearance_m;
+    let (k, d) = central_differences(state, steps, c, |s| {
+        ws.restore_pressure();
+        Ok(ws.solve(bearing, s, cavitation)?.force_n)
+    })?;
+    ws.restore_pressure();
+    Ok(assemble(base, k, d, state, c))
+}
+
+/// Coupling tolerance of the solves of [`compliant_coefficients`] (the relative pressure
+/// change between two coupling steps; the default study tolerance is 10⁻⁴). A central
+/// difference over ±10⁻³ C amplifies the coupling's force error by ~1/(2·10⁻³), so 10⁻⁴ would
+/// leave ~5 % noise in the coefficients; 10⁻⁷ leaves ~5·10⁻⁵, above the film solver's 10⁻⁸.
+pub const COMPLIANT_COUPLING_TOLERANCE: f64 = 1e-7;
+
+/// The eight coefficients with the elastic bush *compliant* \[REC\]: every perturbed solve
+/// couples film and bush again ([`ElasticSolver::solve`], started from the base deformation),
+/// so the deformation follows the perturbation — the coefficients of a quasi-static, massless
+/// bush (its own inertia and damping neglected), which the rotor feels in series with the
+/// film. The solves use the coupling tolerance min(study tolerance,
+/// [`COMPLIANT_COUPLING_TOLERANCE`]) with at least 2 000 steps; the solver's settings are
+/// restored afterwards. Leaves the base deformation on `ws` and in `solver`. A rigid bush gives
+/// [`dynamic_coefficients`] of the rigid film.
+pub fn compliant_coefficients(
+    ws: &mut ReynoldsWorkspace,
+    solver: &mut ElasticSolver,
+    bearing: &JournalBearing,
+    state: &JournalState,
+    cavitation: Cavitation,
+    steps: PerturbationSteps,
+) -> Result<BearingCoefficients, ReynoldsError> {
+    check_request(state, steps)?;
+    let saved = solver.bush().coupling;
+    let mut tight = saved;
+    tight.tolerance = saved.tolerance.min(COMPLIANT_COUPLING_TOLERANCE);
+    tight.max_iterations = saved.max_iterations.max(2000);
+    solver.set_coupling(tight)?;
+    let result = (|| {
+        let (base, _) = solver.solve(ws, bearing, state, cavitation)?;
+        ws.save_pressure();
+        solver.save();
+        let c = bearing.radial_clearance_m;
+        let (k, d) = central_differences(state, steps, c, |s| {
+            ws.restore_pressure();
+            solver.restore();
+            Ok(solver.solve(ws, bearing, s, cavitation)?.0.force_n)
+        })?;
+        ws.restore_pressure();
+        solver.restore();
+        if solver.bush().model != super::elastic::BushModel::Rigid {
+            ws.set_deformation(solver.deformation())?;
+        }
+        Ok(assemble(base, k, d, state, c))
+    })();
+    solver.set_coupling(saved)?;
+    result
 }

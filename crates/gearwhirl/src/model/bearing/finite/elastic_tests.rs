@@ -459,3 +459,80 @@ fn relaxation_scheme_study_key() {
         assert!(m.contains("aitken") && m.contains("fixed"), "{m}");
     }
 }
+
+/// Oracle: the elastic equilibrium's response to a load increment. For the nitrile Winkler
+/// bush at 300 N, the *compliant* stiffness (`compliant_coefficients`: the bush coupled again
+/// in every perturbed solve) predicts the journal displacement under ±1 % load steps along and
+/// across the load, dq = K⁻¹ dW (central difference of two coupled equilibria), within 1 %
+/// (measured 2e-5); the *frozen* stiffness (the converged deformation held fixed) misses the
+/// response along the load by more than 10 % (measured 32 %: the bush adds its compliance in
+/// series with the film there; across the load, where the pressure peak only turns, both
+/// agree), and is stiffer. With a rigid bush the two are
+/// the same coefficients up to the film solver's tolerance (10⁻⁸ relative, amplified by the
+/// 1/(2·10⁻³) of the central difference: 1e-4 relative; the rigid coupled solve starts cold).
+#[test]
+fn compliant_stiffness_predicts_the_elastic_equilibrium_response() {
+    use super::coefficients::{compliant_coefficients, dynamic_coefficients, PerturbationSteps};
+    let b = bearing();
+    let mut ws = workspace();
+    let mut nitrile = bush(BushModel::Winkler, 7.8e6);
+    nitrile.coupling.tolerance = 1e-7;
+    nitrile.coupling.max_iterations = 5000;
+    let mut es = ElasticSolver::new(&nitrile, &b, grid()).unwrap();
+    let settings = EquilibriumSettings {
+        tolerance: 1e-6,
+        ..EquilibriumSettings::default()
+    };
+    let cav = Cavitation::SwiftStieber;
+    let w0 = [0.0, -300.0];
+    let equilibrium = |ws: &mut ReynoldsWorkspace, es: &mut ElasticSolver, w: [f64; 2]| {
+        solve_elastic_equilibrium(ws, es, &b, w, OMEGA, cav, &settings)
+            .unwrap()
+            .0
+            .position
+    };
+    let q0 = equilibrium(&mut ws, &mut es, w0);
+    let state = JournalState::at_rest(q0[0], q0[1], OMEGA);
+    let steps = PerturbationSteps::default();
+    let compliant = compliant_coefficients(&mut ws, &mut es, &b, &state, cav, steps).unwrap();
+    let frozen = dynamic_coefficients(&mut ws, &b, &state, cav, steps).unwrap();
+    let solve2 = |k: [[f64; 2]; 2], r: [f64; 2]| {
+        let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+        [
+            (k[1][1] * r[0] - k[0][1] * r[1]) / det,
+            (k[0][0] * r[1] - k[1][0] * r[0]) / det,
+        ]
+    };
+    let c = b.radial_clearance_m;
+    for dw in [[0.0, -3.0], [3.0, 0.0]] {
+        let qp = equilibrium(&mut ws, &mut es, [w0[0] + dw[0], w0[1] + dw[1]]);
+        let qm = equilibrium(&mut ws, &mut es, [w0[0] - dw[0], w0[1] - dw[1]]);
+        let measured = [0.5 * (qp[0] - qm[0]) * c, 0.5 * (qp[1] - qm[1]) * c];
+        let e_compliant = rel(solve2(compliant.stiffness_n_per_m, dw), measured);
+        let e_frozen = rel(solve2(frozen.stiffness_n_per_m, dw), measured);
+        eprintln!(
+            "dW = {dw:?}: dq = {measured:?} m; compliant K predicts it within {e_compliant:.2e}, \
+             frozen K within {e_frozen:.2e}"
+        );
+        assert!(e_compliant < 1e-2, "{e_compliant}");
+        if dw[0] == 0.0 {
+            // Along the load the bush adds its compliance in series (measured: 32 %).
+            assert!(e_frozen > 0.1, "{e_frozen} vs {e_compliant}");
+        }
+    }
+    let trace = |k: [[f64; 2]; 2]| k[0][0] + k[1][1];
+    assert!(trace(compliant.stiffness_n_per_m) < trace(frozen.stiffness_n_per_m));
+    // A rigid bush: the compliant coefficients are the rigid film's.
+    let mut rigid = ElasticSolver::new(&bush(BushModel::Rigid, 1.0), &b, grid()).unwrap();
+    ws.clear_deformation();
+    let a = compliant_coefficients(&mut ws, &mut rigid, &b, &state, cav, steps).unwrap();
+    ws.clear_deformation();
+    let r = dynamic_coefficients(&mut ws, &b, &state, cav, steps).unwrap();
+    for i in 0..2 {
+        assert!(
+            rel(a.stiffness_n_per_m[i], r.stiffness_n_per_m[i]) < 1e-4
+                && rel(a.damping_n_s_per_m[i], r.damping_n_s_per_m[i]) < 1e-4,
+            "{a:?} vs {r:?}"
+        );
+    }
+}

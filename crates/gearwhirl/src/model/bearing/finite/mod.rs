@@ -87,7 +87,10 @@ pub mod table;
 #[cfg(test)]
 mod tests;
 
-pub use coefficients::{dynamic_coefficients, BearingCoefficients, PerturbationSteps};
+pub use coefficients::{
+    compliant_coefficients, dynamic_coefficients, BearingCoefficients, PerturbationSteps,
+    COMPLIANT_COUPLING_TOLERANCE,
+};
 pub use elastic::{
     solve_elastic_equilibrium, BushModel, ElasticBush, ElasticFilm, ElasticReport, ElasticSolver,
 };

@@ -41,6 +41,7 @@
 //! relaxation = 0.2              # omega of delta <- delta + omega (D p - delta); aitken: first step
 //! tolerance = 1e-4              # stop at |dp|/|p| below this
 //! max_iterations = 500          # relaxation steps per coupled solve
+//! coefficients = "compliant"    # compliant (bush follows each perturbation) | frozen
 //! [grid]
 //! n_circumferential = 180       # nodes over 360°
 //! n_axial = 20                  # intervals over the half length
@@ -321,6 +322,30 @@ impl RelaxationSchemeName {
     }
 }
 
+/// How the eight coefficients treat an elastic bush (`bush.coefficients`) \[REC\].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BushCoefficients {
+    /// The deformation follows each perturbation (film and bush coupled again in every
+    /// perturbed solve, [`super::compliant_coefficients`]): the coefficients of a quasi-static,
+    /// massless bush in series with the film (default).
+    #[default]
+    Compliant,
+    /// The converged deformation is held fixed in the perturbed solves
+    /// ([`super::dynamic_coefficients`]): the film's own coefficients on the deformed bore.
+    Frozen,
+}
+
+impl BushCoefficients {
+    /// The study-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            BushCoefficients::Compliant => "compliant",
+            BushCoefficients::Frozen => "frozen",
+        }
+    }
+}
+
 /// `[bush]`: the elastic bush of spec §5.6 (defaults: rigid; the material of spec §11,
 /// nitrile E = 7.8 MPa, ν = 0.47, t = 10 mm; coupling: Aitken relaxation started at ω = 0.2
 /// \[REC\], tolerance 10⁻⁴).
@@ -343,6 +368,8 @@ pub struct BushKeys {
     pub tolerance: f64,
     /// Relaxation steps per coupled solve (≥ 1; reaching it is an error with the residual).
     pub max_iterations: usize,
+    /// How the eight coefficients treat the bush: `compliant` (default) or `frozen`.
+    pub coefficients: BushCoefficients,
 }
 
 impl Default for BushKeys {
@@ -360,6 +387,7 @@ impl Default for BushKeys {
             relaxation: b.coupling.relaxation,
             tolerance: b.coupling.tolerance,
             max_iterations: b.coupling.max_iterations,
+            coefficients: BushCoefficients::default(),
         }
     }
 }
