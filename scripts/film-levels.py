@@ -25,7 +25,8 @@ LEVELS = [("short-capone", "Level 0 (Capone short bearing)"),
           ("level-1", "Level 1 (average Reynolds, rough, local turbulence)"),
           ("level-2", "Level 2 (Level 1 + elastic bush, E = 780 MPa)")]
 COLOURS = {"period-1": "tab:blue", "period-2": "tab:green", "period-3": "tab:olive",
-           "period-4": "tab:cyan", "quasi-periodic": "tab:orange", "chaotic": "tab:red"}
+           "period-4": "tab:cyan", "quasi-periodic": "tab:orange", "non-periodic": "tab:purple",
+           "chaotic": "tab:red"}
 
 
 def read(folder):
@@ -60,8 +61,11 @@ def main():
         ax.set_title(title, fontsize=10)
         ax.set_ylabel("x_j / C (section)")
     axes[-1].set_xlabel("speed ratio s = ω/ω_n")
-    handles = [plt.Line2D([], [], ls="", marker="o", color=c, label=n) for n, c in COLOURS.items()]
-    fig.legend(handles=handles, loc="upper center", ncol=6, fontsize=8, frameon=False)
+    present = {st["class"] for status, _ in data.values() for st in status}
+    handles = [plt.Line2D([], [], ls="", marker="o", color=c, label=n)
+               for n, c in COLOURS.items() if n in present]
+    fig.legend(handles=handles, loc="upper center", ncol=len(handles) or 1, fontsize=8,
+               frameon=False)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     png = os.path.join(out, "film-levels.png")
     fig.savefig(png, dpi=130)

@@ -636,7 +636,7 @@ impl<L: Layout, const N: usize, F: FilmForceLaw + Clone> DynamicalSystem<N>
         self.base.station().eccentricity_limit_squared() > 1.0
     }
 
-    /// As the base model ([`WaterGearRotor`](super::water_gear_rotor::WaterGearRotor)'s
+    /// As the base model ([`WaterGearRotor`]'s
     /// `explain_fault`): a non-finite state is [`StateFault::FilmClosed`] when film 1 or (V3)
     /// film 2 is out of range at a stage state of RK4 over the step.
     fn explain_fault(&self, t: f64, last: &[f64; N], dt: f64, fault: StateFault) -> StateFault {
