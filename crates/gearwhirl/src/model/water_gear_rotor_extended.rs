@@ -1195,6 +1195,42 @@ mod tests {
         assert_eq!(PinionRotor::eccentricity_ratios(&zs).1, None);
     }
 
+    /// A closed Level-2 film at either station (V3) is named (`explain_fault`; oracle: the
+    /// film law's own status): with the journal of station 1 or of station 2 at ε = 1.5 (a
+    /// smooth film, closed there) the non-finite fault becomes `FilmClosed` at ε = 1.5; with
+    /// both films open and slow it stays non-finite; the rigid laws never explain.
+    #[test]
+    fn a_closed_level2_film_at_either_station_is_named() {
+        use crate::model::bearing::FilmLaw;
+        let mut o = Options {
+            film_law: FilmLaw::Level2,
+            ..Options::default()
+        };
+        o.film.rough = None;
+        let m = WaterGearRotorExtended::new(&Parameters::default(), &o, 2.3).unwrap();
+        assert!(m.explains_faults());
+        let rigid =
+            WaterGearRotorExtended::new(&Parameters::default(), &Options::default(), 2.3).unwrap();
+        assert!(!rigid.explains_faults());
+        let nan = StateFault::NonFinite { index: 0 };
+        let dt = std::f64::consts::TAU / 600.0;
+        let z0 = [0.0; EXTENDED_STATES];
+        for y in [ext_index::Y_J, ext_index::Y_J2] {
+            let mut z = z0;
+            z[y] = -1.5;
+            match m.explain_fault(0.0, &z, dt, nan.clone()) {
+                StateFault::FilmClosed { eccentricity_ratio } => {
+                    assert_eq!(eccentricity_ratio, 1.5)
+                }
+                other => panic!("expected FilmClosed, got {other:?}"),
+            }
+        }
+        let mut z = z0;
+        z[ext_index::Y_J] = -0.4;
+        z[ext_index::Y_J2] = -0.4;
+        assert_eq!(m.explain_fault(0.0, &z, dt, nan.clone()), nan);
+    }
+
     /// The default start: station 2 at station 1 (V3), the pinion at the disc (V2), q at the
     /// wind-up with frozen torsion; every state evolves except q, q′ with V1. The stiffness
     /// estimate includes the pinion rate only with V2: the V3 layout's, from the symmetric
