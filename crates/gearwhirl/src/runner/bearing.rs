@@ -715,6 +715,7 @@ pub fn keys() -> Result<(), RunError> {
     emit!("# Every key of a journal-bearing study file, with its default value (SI units in the key names).");
     emit!("# Optional: lubricant.temperature_c (water, Vogel law) replaces viscosity_pa_s; [[bearing.grooves]] center_deg, width_deg, length_fraction, supply_pressure_pa; film.transition_reynolds (laminar below this local Re_h).");
     emit!("# [film]: rough_surface = bush | journal | both; contact_factor = wu-zheng | mean-gap; turbulence = laminar | ng-pan | constantinescu | hirs.");
+    emit!("# [bush]: model = none | winkler | influence; relaxation_scheme = aitken | fixed; coefficients = compliant (the bush follows each perturbation) | frozen.");
     emit!("{}", BearingStudy::keys().trim_end_matches('\n'));
     Ok(())
 }
