@@ -332,17 +332,19 @@ impl<F: FilmForceLaw> Station<F> {
         ))
     }
 
-    /// Whether the film law reports the film at relative journal position `(x, y)` (units of C)
-    /// closed or outside its domain ([`FilmStatus::OutOfRange`](super::bearing::film::FilmStatus))
-    /// for the relative velocity `(vx, vy)`: the cause a closed Level-2 film leaves behind a
-    /// non-finite state ([`crate::system::StateFault::FilmClosed`]).
-    pub fn film_out_of_range(&self, x: f64, y: f64, vx: f64, vy: f64) -> bool {
-        matches!(
-            self.law
-                .evaluate(&JournalKinematics::unit_spin(x, y, vx, vy))
-                .status,
-            super::bearing::film::FilmStatus::OutOfRange
-        )
+    /// The eccentricity ratio of this station's film in state `z` when the film law reports it
+    /// closed or outside its domain ([`FilmStatus::OutOfRange`](super::bearing::film::FilmStatus)),
+    /// else `None`: `z[b], z[b + 1]` are the housing, `z[b + 2], z[b + 3]` the journal
+    /// coordinates, and their τ-derivatives sit `v` places later. The cause a closed Level-2
+    /// film leaves behind a non-finite state ([`crate::system::StateFault::FilmClosed`]).
+    pub fn closed_film_eccentricity(&self, z: &[f64], b: usize, v: usize) -> Option<f64> {
+        let (x, y) = (z[b + 2] - z[b], z[b + 3] - z[b + 1]);
+        let (vx, vy) = (z[b + 2 + v] - z[b + v], z[b + 3 + v] - z[b + 1 + v]);
+        let status = self
+            .law
+            .evaluate(&JournalKinematics::unit_spin(x, y, vx, vy))
+            .status;
+        matches!(status, super::bearing::film::FilmStatus::OutOfRange).then(|| x.hypot(y))
     }
 
     /// Housing acceleration along one axis, without gravity:

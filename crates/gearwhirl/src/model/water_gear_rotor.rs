@@ -1223,12 +1223,8 @@ impl<F: FilmForceLaw + Clone> DynamicalSystem<STATES> for WaterGearRotor<F> {
             return fault;
         }
         crate::integrate::rk4::find_at_stage_states(self, t, last, dt, |z| {
-            let (x, y) = (z[X_J] - z[X_B], z[Y_J] - z[Y_B]);
-            let v = VELOCITY_OFFSET;
-            let (vx, vy) = (z[X_J + v] - z[X_B + v], z[Y_J + v] - z[Y_B + v]);
             self.station
-                .film_out_of_range(x, y, vx, vy)
-                .then(|| x.hypot(y))
+                .closed_film_eccentricity(z, X_B, VELOCITY_OFFSET)
         })
         .map_or(fault, |eccentricity_ratio| StateFault::FilmClosed {
             eccentricity_ratio,

@@ -645,14 +645,13 @@ impl<L: Layout, const N: usize, F: FilmForceLaw + Clone> DynamicalSystem<N>
             return fault;
         }
         let v = L::DOF;
-        let closed = |station: &super::rotor_components::Station<F>, z: &[f64; N], b: usize| {
-            let (x, y) = (z[b + 2] - z[b], z[b + 3] - z[b + 1]);
-            let (vx, vy) = (z[b + 2 + v] - z[b + v], z[b + 3 + v] - z[b + 1 + v]);
-            station.film_out_of_range(x, y, vx, vy).then(|| x.hypot(y))
-        };
         crate::integrate::rk4::find_at_stage_states(self, t, last, dt, |z| {
-            closed(self.base.station(), z, X_B)
-                .or_else(|| L::STATION2.and_then(|b| closed(&self.station2, z, b)))
+            let station2 =
+                || L::STATION2.and_then(|b| self.station2.closed_film_eccentricity(z, b, v));
+            self.base
+                .station()
+                .closed_film_eccentricity(z, X_B, v)
+                .or_else(station2)
         })
         .map_or(fault, |eccentricity_ratio| StateFault::FilmClosed {
             eccentricity_ratio,
